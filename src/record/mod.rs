@@ -1,0 +1,2 @@
+//! Consumers of tracker results: HDF5 writers (VTKHDF for ParaView), the concentration grid,
+//! the run summary.

@@ -1,0 +1,1 @@
+//! A whole run: particles in parallel (rayon), results merged in particle order.

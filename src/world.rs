@@ -1,0 +1,1 @@
+//! Everything a tracked particle needs, built once from a validated scene.
