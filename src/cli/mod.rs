@@ -1,6 +1,45 @@
 //! The command-line interface: clap definitions; each command is a library call.
 
+pub mod check;
+pub mod curves;
+pub mod impact;
+
+use clap::{Parser, Subcommand};
+
+/// Errors at the CLI edge are shown to the user as their `Display` text.
+pub type CliResult = Result<(), Box<dyn std::error::Error + Send + Sync>>;
+
+/// ricochet — solid particles in gas flows past bodies, with spin after recoil.
+#[derive(Debug, Parser)]
+#[command(name = "ricochet", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Apply an impact model to one impact, or to every row of a CSV table.
+    Impact(impact::ImpactArgs),
+    /// Tables and SVG plots of the paper's Fig. 2, 3 and 4.
+    Curves(curves::CurvesArgs),
+    /// Validate a scene file and print what would be simulated, without running.
+    Check(check::CheckArgs),
+}
+
 /// Parse the command line, run the command, return the process exit code.
 pub fn main() -> i32 {
-    0
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Impact(a) => impact::run(a),
+        Command::Curves(a) => curves::run(a),
+        Command::Check(a) => check::run(a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
 }
