@@ -22,7 +22,8 @@
 //! | [`physics`] | drag, Magnus lift, spin torque, gravity, Saffman lift; composed once per scene |
 //! | [`integrate`] | Euler, RK4, Dormand–Prince 5(4), exponential (ETD2) integrators with dense output |
 //! | [`walls`] | bodies as parry2d shapes, a BVH, and the first contact of the particle disc on a curved step |
-//! | [`world`] | everything a tracked particle needs, built once from a [`scene::Scene`] |
+//! | [`inject`] | the particles the injectors release, each with its own random stream |
+| [`world`] | everything a tracked particle needs, built once from a [`scene::Scene`] |
 //! | [`track`] | the loop for one particle: step, contact, impact, restart; ends with a [`track::Fate`] |
 //! | [`record`] | consumers of tracker results: HDF5 writers, concentration grid, run summary |
 //! | [`run`] | the parallel, deterministic run of a whole scene |
@@ -36,6 +37,7 @@
 pub mod carrier;
 pub mod cli;
 pub mod impact;
+pub mod inject;
 pub mod integrate;
 pub mod physics;
 pub mod record;

@@ -1,2 +1,311 @@
-//! The loop for one particle: step, find the first contact in the step, go to it exactly,
-//! apply the impact model, restart the integrator from the rebound state; end with a fate.
+//! The loop for one particle: step, find the first contact in the step, go to it exactly, apply
+//! the impact model, restart the integrator from the rebound state, repeat; end with a [`Fate`].
+//!
+//! The tracker emits events to an [`Observer`] (trajectory sampling, concentration, …); it does
+//! not know file formats.
+
+use crate::impact::{self, Collision, ImpactRecord};
+use crate::inject::ParticleInit;
+use crate::integrate::{Integrator, Rhs, Step};
+use crate::scene::ContactRadius;
+use crate::state::{ParticleState, Point2, StateVec, Vec2};
+use crate::walls::PathSegment;
+use crate::world::World;
+
+/// Side of the domain box through which a particle left.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    XMin,
+    XMax,
+    YMin,
+    YMax,
+}
+
+impl Side {
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::XMin => "x_min",
+            Side::XMax => "x_max",
+            Side::YMin => "y_min",
+            Side::YMax => "y_max",
+        }
+    }
+}
+
+/// Why a particle was not tracked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RejectReason {
+    /// Its disc overlaps this body at injection.
+    InsideBody(usize),
+    /// Its centre is outside the domain at injection.
+    OutsideDomain,
+    /// Its initial state is not finite.
+    NonFinite,
+}
+
+/// How a particle's tracking ended: every particle gets exactly one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fate {
+    /// Left the domain through `side`.
+    Exited { side: Side },
+    /// Came to rest on `body`: its rebound normal speed was below the resting threshold.
+    Deposited { body: usize },
+    /// Reached the scene's maximum particle time.
+    TimedOut,
+    /// Reached the scene's maximum number of impacts.
+    MaxImpacts,
+    /// Not tracked.
+    Rejected { reason: RejectReason },
+    /// The integrator failed (non-finite state or step-size underflow): the state is kept as it
+    /// was at the last good step. A sign that the scene needs another integrator or step.
+    Failed,
+}
+
+impl Fate {
+    /// Integer code written to output files (documented in the README).
+    pub fn code(self) -> i32 {
+        match self {
+            Fate::Exited { .. } => 0,
+            Fate::Deposited { .. } => 1,
+            Fate::TimedOut => 2,
+            Fate::MaxImpacts => 3,
+            Fate::Rejected { .. } => 4,
+            Fate::Failed => 5,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Fate::Exited { .. } => "exited",
+            Fate::Deposited { .. } => "deposited",
+            Fate::TimedOut => "timed_out",
+            Fate::MaxImpacts => "max_impacts",
+            Fate::Rejected { .. } => "rejected",
+            Fate::Failed => "failed",
+        }
+    }
+}
+
+/// One wall hit, in global coordinates, with the impact model's full record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImpactEvent {
+    pub particle: u64,
+    pub body: usize,
+    /// Particle time of the impact (s).
+    pub time: f64,
+    /// Contact point on the wall (m).
+    pub point: Point2,
+    /// Particle centre at the impact (m).
+    pub centre: Point2,
+    /// Unit wall normal, out of the wall.
+    pub normal: Vec2,
+    pub vel_in: Vec2,
+    pub vel_out: Vec2,
+    pub record: ImpactRecord,
+}
+
+/// A piece of an accepted integration step, `θ ∈ [0, theta_end]` of `step`.
+#[derive(Clone, Copy, Debug)]
+pub struct Segment<'a> {
+    pub step: &'a Step,
+    pub theta_end: f64,
+    /// Impacts the particle had before this segment (0 ⇒ incident population).
+    pub impacts_before: u32,
+}
+
+impl Segment<'_> {
+    /// Particle time at the end of the segment (s).
+    pub fn t_end(&self) -> f64 {
+        self.step.t0 + self.theta_end * self.step.h()
+    }
+}
+
+/// Receives what happens to one particle, in time order.
+pub trait Observer {
+    /// The particle starts (after injection checks passed, or rejected).
+    fn start(&mut self, _init: &ParticleInit) {}
+    /// A piece of trajectory was integrated.
+    fn segment(&mut self, _seg: &Segment<'_>) {}
+    /// An impact happened (`before`: state arriving; `after`: rebound state).
+    fn impact(&mut self, _event: &ImpactEvent, _before: &ParticleState, _after: &ParticleState) {}
+    /// The particle ended.
+    fn end(&mut self, _fate: Fate, _last: &ParticleState) {}
+}
+
+/// An observer that records nothing.
+pub struct NoObserver;
+impl Observer for NoObserver {}
+
+/// What the tracker returns for one particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    pub fate: Fate,
+    pub last: ParticleState,
+    pub impacts: u32,
+    pub steps: u64,
+}
+
+/// `integrate::Step` seen as the path of the particle centre over the step.
+struct StepPath<'a>(&'a Step);
+
+impl PathSegment for StepPath<'_> {
+    #[inline]
+    fn position(&self, theta: f64) -> Point2 {
+        let y = self.0.at(theta);
+        Point2::new(y[0], y[1])
+    }
+    #[inline]
+    fn velocity(&self, theta: f64) -> Vec2 {
+        let y = self.0.at(theta);
+        Vec2::new(y[2], y[3])
+    }
+    #[inline]
+    fn duration(&self) -> f64 {
+        self.0.h()
+    }
+}
+
+/// Track one particle to its fate in `world` with dynamics `rhs`.
+pub fn track_particle<R: Rhs, O: Observer>(world: &World, rhs: &R, init: &ParticleInit, obs: &mut O) -> Outcome {
+    obs.start(init);
+    let mut state = init.state;
+    let radius = init.props.radius();
+    let contact_radius = match world.contact {
+        ContactRadius::Actual => radius,
+        ContactRadius::Point => 0.0,
+    };
+    let tol = world.limits.contact_tolerance * radius;
+    let finish = |obs: &mut O, fate: Fate, last: ParticleState, impacts: u32, steps: u64| {
+        obs.end(fate, &last);
+        Outcome { fate, last, impacts, steps }
+    };
+
+    // Injection checks: a particle that cannot be tracked gets the fate `Rejected`.
+    if !state.is_finite() || !radius.is_finite() {
+        return finish(obs, Fate::Rejected { reason: RejectReason::NonFinite }, state, 0, 0);
+    }
+    if !world.in_domain(&state.pos) {
+        return finish(obs, Fate::Rejected { reason: RejectReason::OutsideDomain }, state, 0, 0);
+    }
+    if let Some(p) = world.walls.nearest(&state.pos, contact_radius + tol)
+        && p.distance < contact_radius - tol
+    {
+        return finish(obs, Fate::Rejected { reason: RejectReason::InsideBody(p.body) }, state, 0, 0);
+    }
+
+    let t_end = state.t + world.limits.max_time;
+    let mut integrator = Integrator::new(world.integrator);
+    let mut y: StateVec = state.to_vec();
+    let mut impacts = 0u32;
+    let mut steps = 0u64;
+    loop {
+        if state.t >= t_end {
+            return finish(obs, Fate::TimedOut, state, impacts, steps);
+        }
+        let step = match integrator.advance(rhs, state.t, &y, t_end) {
+            Ok(s) => s,
+            Err(_) => return finish(obs, Fate::Failed, state, impacts, steps),
+        };
+        steps += 1;
+        if !step.y1.iter().all(|c| c.is_finite()) {
+            return finish(obs, Fate::Failed, state, impacts, steps);
+        }
+        let path = StepPath(&step);
+        let contact = world.walls.first_contact(&path, contact_radius, tol);
+        let theta_limit = contact.map_or(1.0, |c| c.theta);
+        if let Some((theta, side)) = first_exit(world, &path, theta_limit) {
+            obs.segment(&Segment { step: &step, theta_end: theta, impacts_before: impacts });
+            let last = ParticleState::from_vec(step.t0 + theta * step.h(), &step.at(theta));
+            return finish(obs, Fate::Exited { side }, last, impacts, steps);
+        }
+        let Some(c) = contact else {
+            obs.segment(&Segment { step: &step, theta_end: 1.0, impacts_before: impacts });
+            y = step.y1;
+            state = ParticleState::from_vec(step.t1, &y);
+            continue;
+        };
+
+        // Go to the contact exactly; the centre is put at distance `contact_radius` from the
+        // contact point along the normal (removes the root finder's residual, ≤ tol).
+        obs.segment(&Segment { step: &step, theta_end: c.theta, impacts_before: impacts });
+        let yc = step.at(c.theta);
+        let before = ParticleState {
+            t: step.t0 + c.theta * step.h(),
+            pos: c.point + c.normal * contact_radius,
+            vel: Vec2::new(yc[2], yc[3]),
+            omega: yc[4],
+        };
+        let body = &world.bodies[c.body];
+        let Collision { vel, omega, record } = impact::collide(&body.model, &body.material, before.vel, before.omega, c.normal, radius);
+        let after = ParticleState { vel, omega, ..before };
+        impacts += 1;
+        let event = ImpactEvent {
+            particle: init.id,
+            body: c.body,
+            time: before.t,
+            point: c.point,
+            centre: before.pos,
+            normal: c.normal,
+            vel_in: before.vel,
+            vel_out: after.vel,
+            record,
+        };
+        obs.impact(&event, &before, &after);
+        if after.vel.dot(&c.normal) <= world.limits.rest_speed {
+            return finish(obs, Fate::Deposited { body: c.body }, after, impacts, steps);
+        }
+        if impacts >= world.limits.max_impacts {
+            return finish(obs, Fate::MaxImpacts, after, impacts, steps);
+        }
+        state = after;
+        y = state.to_vec();
+        integrator.restart();
+    }
+}
+
+/// Number of samples of a step's path checked against the domain box before bisection.
+const EXIT_SAMPLES: usize = 8;
+
+/// First θ ∈ (0, `theta_limit`] at which the path leaves the domain box, found by sampling the
+/// dense output and bisecting to ~1e-12 of the step. (A path that leaves and re-enters between
+/// two of the samples within one step is not seen; the box is far from bodies in every shipped
+/// scene and steps are short against it.)
+fn first_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<(f64, Side)> {
+    let outside = |theta: f64| -> Option<Side> { side_outside(world, &path.position(theta)) };
+    let mut lo = 0.0;
+    for k in 1..=EXIT_SAMPLES {
+        let hi = theta_limit * k as f64 / EXIT_SAMPLES as f64;
+        if outside(hi).is_some() {
+            let (mut a, mut b) = (lo, hi);
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                if outside(m).is_some() {
+                    b = m;
+                } else {
+                    a = m;
+                }
+                if b - a < 1e-12 {
+                    break;
+                }
+            }
+            return outside(b).map(|s| (b, s));
+        }
+        lo = hi;
+    }
+    None
+}
+
+fn side_outside(world: &World, p: &Point2) -> Option<Side> {
+    let d = &world.domain;
+    if p.x < d.min.x {
+        Some(Side::XMin)
+    } else if p.x > d.max.x {
+        Some(Side::XMax)
+    } else if p.y < d.min.y {
+        Some(Side::YMin)
+    } else if p.y > d.max.y {
+        Some(Side::YMax)
+    } else {
+        None
+    }
+}

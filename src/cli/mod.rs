@@ -3,6 +3,7 @@
 pub mod check;
 pub mod curves;
 pub mod impact;
+pub mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -23,6 +24,8 @@ pub enum Command {
     Impact(impact::ImpactArgs),
     /// Tables and SVG plots of the paper's Fig. 2, 3 and 4.
     Curves(curves::CurvesArgs),
+    /// Run a scene: track every particle to its fate, write the outputs and a summary.
+    Run(run::RunArgs),
     /// Validate a scene file and print what would be simulated, without running.
     Check(check::CheckArgs),
 }
@@ -34,6 +37,7 @@ pub fn main() -> i32 {
         Command::Impact(a) => impact::run(a),
         Command::Curves(a) => curves::run(a),
         Command::Check(a) => check::run(a),
+        Command::Run(a) => run::run_command(a),
     };
     match result {
         Ok(()) => 0,

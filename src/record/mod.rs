@@ -1,2 +1,33 @@
-//! Consumers of tracker results: HDF5 writers (VTKHDF for ParaView), the concentration grid,
-//! the run summary.
+//! Consumers of tracker results: per-particle collection ([`collect`]), the run summary
+//! ([`summary`]), and the HDF5 writers (VTKHDF, for ParaView).
+
+pub mod collect;
+pub mod plot;
+pub mod summary;
+
+use std::path::PathBuf;
+
+use collect::ParticleResult;
+use summary::Summary;
+
+use crate::world::World;
+
+/// Errors of a recorder.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("{path}: {message}")]
+    File { path: PathBuf, message: String },
+}
+
+/// A consumer of particle results, fed in particle order from one thread.
+pub trait Recorder: Send {
+    /// Consume a chunk of finished particles (in id order, contiguous).
+    fn write(&mut self, world: &World, results: &[ParticleResult]) -> Result<(), RecordError>;
+    /// Finish: complete the file(s) and move them into place. Returns (kind, path) of what was written.
+    fn finish(self: Box<Self>, world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError>;
+}
+
+/// The recorders for the outputs `scene` asks for, writing into `out_dir`.
+pub fn recorders_for(_scene: &crate::scene::Scene, _out_dir: &std::path::Path) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
+    Ok(Vec::new())
+}

@@ -1,0 +1,96 @@
+//! `ricochet run scene.toml`: the main job.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use super::CliResult;
+use crate::record::collect::{CollectSpec, GridSpec};
+use crate::record::summary::Summary;
+use crate::run::{Progress, RunOptions, run};
+use crate::scene::{self, Scene};
+use crate::world::World;
+
+/// Arguments of `ricochet run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Where the output files go (default: out/<scene file stem>).
+    #[arg(long)]
+    pub output_dir: Option<PathBuf>,
+    /// No progress display and no summary on standard output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Run `ricochet run`.
+pub fn run_command(args: &RunArgs) -> CliResult {
+    let scene = scene::load(&args.scene)?;
+    let out_dir = args.output_dir.clone().unwrap_or_else(|| default_output_dir(&args.scene));
+    let threads = args.threads.map_or_else(rayon::current_num_threads, |t| t as usize);
+    let interrupt = Arc::new(AtomicBool::new(false));
+    {
+        let flag = interrupt.clone();
+        // A second Ctrl-C ends the process at once.
+        let _ = ctrlc::set_handler(move || {
+            if flag.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\ninterrupted: finishing the particles in progress and closing the files (Ctrl-C again to abort)");
+        });
+    }
+    let summary = run_scene(&scene, &out_dir, threads, Progress::auto(args.quiet), interrupt)?;
+    if !args.quiet {
+        print!("{}", summary.report());
+    }
+    Ok(())
+}
+
+/// `out/<stem of the scene file>`.
+pub fn default_output_dir(scene: &Path) -> PathBuf {
+    let stem = scene.file_stem().map_or_else(|| "scene".into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from("out").join(stem)
+}
+
+/// Build the world for `scene`, run it with `threads` worker threads, write the recorders' files
+/// and `summary.json` into `out_dir`, return the summary.
+pub fn run_scene(
+    scene: &Scene,
+    out_dir: &Path,
+    threads: usize,
+    progress: Progress,
+    interrupt: Arc<AtomicBool>,
+) -> Result<Summary, Box<dyn std::error::Error + Send + Sync>> {
+    let world = World::build(scene)?;
+    std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: cannot create the output directory: {e}", out_dir.display()))?;
+    let collect = collect_spec(scene);
+    let recorders = crate::record::recorders_for(scene, out_dir)?;
+    let opts = RunOptions { threads, progress, interrupt, chunk: 512, collect, scene_name: scene.name.clone() };
+    let mut summary = run(&world, &opts, recorders)?;
+    let path = out_dir.join("summary.json");
+    summary.outputs.insert("summary".into(), path.display().to_string());
+    write_atomically(&path, serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    Ok(summary)
+}
+
+/// What the tracker must collect for the outputs `scene` asks for.
+pub fn collect_spec(scene: &Scene) -> CollectSpec {
+    let o = &scene.output;
+    CollectSpec {
+        sampling: o.trajectories.as_ref().map(|t| t.sampling),
+        impacts: o.impacts.is_some(),
+        grid: o.concentration.as_ref().map(|c| GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max }),
+    }
+}
+
+/// Write `bytes` to `path` through a temporary file in the same directory and a rename, so the
+/// file is never seen half-written.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}

@@ -1,0 +1,184 @@
+//! The run summary: counts that add up (every injected particle has exactly one fate), impacts
+//! per body, timing. Printed at the end of a run and written as `summary.json`.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::collect::ParticleResult;
+use crate::track::{Fate, RejectReason};
+use crate::world::World;
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ParticleCounts {
+    /// Particles injected (tracked to a fate, including rejected ones).
+    pub injected: u64,
+    /// Particles the scene's injectors would release (differs from `injected` only when the run
+    /// was interrupted).
+    pub planned: u64,
+    /// Particles with at least one impact.
+    pub hit: u64,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ImpactCounts {
+    pub total: u64,
+    /// Impacts per body name.
+    pub per_body: BTreeMap<String, u64>,
+    /// Particles that hit a body again after rebounding from it or another (≥ 2 impacts).
+    pub particles_with_repeat_impacts: u64,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct FateCounts {
+    pub exited: u64,
+    pub deposited: u64,
+    pub timed_out: u64,
+    pub max_impacts: u64,
+    pub rejected: u64,
+    /// Integration failed (non-finite state or step-size underflow): change integrator or step.
+    pub failed: u64,
+    pub exited_by_side: BTreeMap<String, u64>,
+    pub deposited_by_body: BTreeMap<String, u64>,
+    pub rejected_by_reason: BTreeMap<String, u64>,
+}
+
+impl FateCounts {
+    /// Sum of all fates; equals `particles.injected`.
+    pub fn total(&self) -> u64 {
+        self.exited + self.deposited + self.timed_out + self.max_impacts + self.rejected + self.failed
+    }
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Timing {
+    pub wall_s: f64,
+    pub impacts_per_s: f64,
+    pub particles_per_s: f64,
+    pub steps_per_s: f64,
+}
+
+/// The whole summary (`summary.json`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Summary {
+    pub program: String,
+    pub scene: String,
+    pub particles: ParticleCounts,
+    pub impacts: ImpactCounts,
+    pub fates: FateCounts,
+    /// Accepted integration steps over all particles.
+    pub steps: u64,
+    pub timing: Timing,
+    pub threads: usize,
+    /// The run was stopped (Ctrl-C) before all particles were tracked; files hold the particles
+    /// finished so far.
+    pub interrupted: bool,
+    /// Files written, by kind.
+    pub outputs: BTreeMap<String, String>,
+}
+
+impl Summary {
+    pub fn new(scene: &str, planned: u64, threads: usize) -> Self {
+        Self {
+            program: format!("ricochet {}", env!("CARGO_PKG_VERSION")),
+            scene: scene.to_string(),
+            particles: ParticleCounts { planned, ..Default::default() },
+            threads,
+            ..Default::default()
+        }
+    }
+
+    /// Count one particle's result.
+    pub fn add(&mut self, world: &World, r: &ParticleResult) {
+        let o = &r.outcome;
+        self.particles.injected += 1;
+        if o.impacts > 0 {
+            self.particles.hit += 1;
+        }
+        if o.impacts > 1 {
+            self.impacts.particles_with_repeat_impacts += 1;
+        }
+        self.impacts.total += u64::from(o.impacts);
+        for e in &r.impacts {
+            *self.impacts.per_body.entry(world.bodies[e.body].name.clone()).or_default() += 1;
+        }
+        self.steps += o.steps;
+        let f = &mut self.fates;
+        match o.fate {
+            Fate::Exited { side } => {
+                f.exited += 1;
+                *f.exited_by_side.entry(side.name().to_string()).or_default() += 1;
+            }
+            Fate::Deposited { body } => {
+                f.deposited += 1;
+                *f.deposited_by_body.entry(world.bodies[body].name.clone()).or_default() += 1;
+            }
+            Fate::TimedOut => f.timed_out += 1,
+            Fate::MaxImpacts => f.max_impacts += 1,
+            Fate::Rejected { reason } => {
+                f.rejected += 1;
+                let why = match reason {
+                    RejectReason::InsideBody(b) => format!("inside body {}", world.bodies[b].name),
+                    RejectReason::OutsideDomain => "outside domain".to_string(),
+                    RejectReason::NonFinite => "non-finite initial state".to_string(),
+                };
+                *f.rejected_by_reason.entry(why).or_default() += 1;
+            }
+            Fate::Failed => f.failed += 1,
+        }
+    }
+
+    /// Fill the timing block from the wall-clock time of the run.
+    pub fn set_wall_time(&mut self, wall_s: f64) {
+        let per = |n: u64| if wall_s > 0.0 { n as f64 / wall_s } else { 0.0 };
+        self.timing = Timing {
+            wall_s,
+            impacts_per_s: per(self.impacts.total),
+            particles_per_s: per(self.particles.injected),
+            steps_per_s: per(self.steps),
+        };
+    }
+
+    /// Human-readable report.
+    pub fn report(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let f = &self.fates;
+        let _ = writeln!(s, "scene      {}", self.scene);
+        let _ = writeln!(
+            s,
+            "particles  {} injected{}, {} hit a body ({} more than once)",
+            self.particles.injected,
+            if self.interrupted { format!(" of {} planned (interrupted)", self.particles.planned) } else { String::new() },
+            self.particles.hit,
+            self.impacts.particles_with_repeat_impacts
+        );
+        let _ = writeln!(s, "impacts    {} total", self.impacts.total);
+        for (b, n) in &self.impacts.per_body {
+            let _ = writeln!(s, "             {b}: {n}");
+        }
+        let _ = writeln!(
+            s,
+            "fates      exited {}, deposited {}, timed out {}, max impacts {}, rejected {}, failed {} (sum {})",
+            f.exited,
+            f.deposited,
+            f.timed_out,
+            f.max_impacts,
+            f.rejected,
+            f.failed,
+            f.total()
+        );
+        for (why, n) in &f.rejected_by_reason {
+            let _ = writeln!(s, "             rejected, {why}: {n}");
+        }
+        let _ = writeln!(
+            s,
+            "timing     {:.3} s wall on {} thread(s): {:.3e} impacts/s, {:.3e} particles/s, {:.3e} steps/s",
+            self.timing.wall_s, self.threads, self.timing.impacts_per_s, self.timing.particles_per_s, self.timing.steps_per_s
+        );
+        for (k, p) in &self.outputs {
+            let _ = writeln!(s, "output     {k}: {p}");
+        }
+        s
+    }
+}
