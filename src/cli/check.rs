@@ -1,12 +1,21 @@
-//! `ricochet check` (stub).
+//! `ricochet check`: validate a scene file and print what would be simulated, without running.
+
+use std::path::PathBuf;
 
 use super::CliResult;
 
 /// Arguments of `ricochet check`.
 #[derive(Debug, clap::Args)]
-pub struct CheckArgs {}
+pub struct CheckArgs {
+    /// The scene file (TOML; schema in configs/README.md).
+    pub scene: PathBuf,
+}
 
-/// Run `ricochet check`.
-pub fn run(_args: &CheckArgs) -> CliResult {
-    Err("not implemented yet".into())
+/// Run `ricochet check`: print the scene summary, or return the validation error (the CLI
+/// prints it and exits with code 1).
+pub fn run(args: &CheckArgs) -> CliResult {
+    let scene = crate::scene::load(&args.scene)?;
+    print!("{}", scene.summary());
+    println!("ok: the scene is valid");
+    Ok(())
 }
