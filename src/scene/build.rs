@@ -6,8 +6,10 @@ use std::path::{Component, Path, PathBuf};
 
 use toml::de::DeTable;
 
-use super::error::{Ctx, Location, SceneError};
-use super::geometry::{check_polygon, check_polyline, point_strictly_inside, segment_strictly_inside};
+use super::error::{CsvError, Ctx, Location, SceneError};
+use super::geometry::{
+    check_polygon, check_polyline, point_strictly_inside, segment_strictly_inside,
+};
 use super::read::{Field, Res, Tbl, list};
 use super::*;
 use crate::impact::{NormalRestitution, TangentialRestitution};
@@ -34,8 +36,20 @@ pub fn builtin_material(name: &str) -> Option<Material> {
 }
 
 const TOP_KEYS: &[&str] = &[
-    "name", "seed", "gas", "carrier", "domain", "materials", "impact", "bodies", "particles",
-    "injectors", "effects", "integrator", "limits", "output",
+    "name",
+    "seed",
+    "gas",
+    "carrier",
+    "domain",
+    "materials",
+    "impact",
+    "bodies",
+    "particles",
+    "injectors",
+    "effects",
+    "integrator",
+    "limits",
+    "output",
 ];
 
 const MODELS: &[&str] = &[
@@ -61,14 +75,22 @@ pub(super) fn build(text: &str, path: &Path) -> Result<Scene, SceneError> {
 
     let name = match root.get("name") {
         Some(f) => f.name()?.to_string(),
-        None => path.file_stem().map_or_else(|| "scene".to_string(), |s| s.to_string_lossy().into_owned()),
+        None => path
+            .file_stem()
+            .map_or_else(|| "scene".to_string(), |s| s.to_string_lossy().into_owned()),
     };
     let seed = match root.get("seed") {
         Some(f) => f.integer_at_least(0)?,
         None => 0,
     };
-    let gas = gas(&root.req("gas", "a table with `density` and `viscosity`")?.table()?)?;
-    let domain = domain(&root.req("domain", "a table with `min` and `max`")?.table()?)?;
+    let gas = gas(&root
+        .req("gas", "a table with `density` and `viscosity`")?
+        .table()?)?;
+    let domain = domain(
+        &root
+            .req("domain", "a table with `min` and `max`")?
+            .table()?,
+    )?;
     let carrier = carrier(&root.req("carrier", "a table with `kind`")?.table()?, path)?;
 
     let materials = match root.get("materials") {
@@ -83,23 +105,38 @@ pub(super) fn build(text: &str, path: &Path) -> Result<Scene, SceneError> {
         Some(f) => bodies(&f, &materials, default_model)?,
         None => Vec::new(),
     };
-    let particles = particles(&root.req("particles", "a table with `density` and `diameter`")?.table()?)?;
+    let particles = particles(
+        &root
+            .req("particles", "a table with `density` and `diameter`")?
+            .table()?,
+    )?;
     let injectors = injectors(
         &root.req("injectors", "an array of tables `[[injectors]]`")?,
         &domain,
         &bodies,
         path,
     )?;
-    let effects = effects(&root.req("effects", "a table naming at least `drag`")?.table()?)?;
+    let effects = effects(
+        &root
+            .req("effects", "a table naming at least `drag`")?
+            .table()?,
+    )?;
     let integrator = integrator(&root.req("integrator", "a table with `method`")?.table()?)?;
     let limits = limits(&root.req("limits", "a table with `max_time`")?.table()?)?;
     let output = match root.get("output") {
         Some(f) => output(&f.table()?, &domain)?,
-        None => OutputSpec { trajectories: None, impacts: None, concentration: None },
+        None => OutputSpec {
+            trajectories: None,
+            impacts: None,
+            concentration: None,
+        },
     };
 
     Ok(Scene {
-        source: SceneSource { path: path.to_path_buf(), text: text.to_string() },
+        source: SceneSource {
+            path: path.to_path_buf(),
+            text: text.to_string(),
+        },
         name,
         gas,
         carrier,
@@ -118,14 +155,20 @@ pub(super) fn build(text: &str, path: &Path) -> Result<Scene, SceneError> {
 fn gas(t: &Tbl) -> Res<Gas> {
     t.allow(&["density", "viscosity"], "in [gas]")?;
     Ok(Gas {
-        density: t.req("density", "the gas density (kg/m³)")?.positive("kg/m³")?,
-        viscosity: t.req("viscosity", "the dynamic viscosity (Pa s)")?.positive("Pa s")?,
+        density: t
+            .req("density", "the gas density (kg/m³)")?
+            .positive("kg/m³")?,
+        viscosity: t
+            .req("viscosity", "the dynamic viscosity (Pa s)")?
+            .positive("Pa s")?,
     })
 }
 
 fn domain(t: &Tbl) -> Res<Domain> {
     t.allow(&["min", "max"], "in [domain]")?;
-    let min = t.req("min", "the lower-left corner [x, y] (m)")?.point("m")?;
+    let min = t
+        .req("min", "the lower-left corner [x, y] (m)")?
+        .point("m")?;
     let maxf = t.req("max", "the upper-right corner [x, y] (m)")?;
     let max = maxf.point("m")?;
     if !(min.x < max.x && min.y < max.y) {
@@ -142,18 +185,26 @@ fn resolve(scene: &Path, file: &str) -> PathBuf {
     if p.is_absolute() {
         p.to_path_buf()
     } else {
-        scene.parent().map_or_else(|| p.to_path_buf(), |d| d.join(p))
+        scene
+            .parent()
+            .map_or_else(|| p.to_path_buf(), |d| d.join(p))
     }
 }
 
 fn carrier(t: &Tbl, scene: &Path) -> Res<CarrierSpec> {
     const KINDS: &[&str] = &["uniform", "potential-cylinder", "stagnation", "grid"];
-    let kind = t.req("kind", &format!("the field kind, one of {}", list(KINDS)))?.choice(KINDS, "carrier kind")?;
+    let kind = t
+        .req("kind", &format!("the field kind, one of {}", list(KINDS)))?
+        .choice(KINDS, "carrier kind")?;
     let what = format!("for carrier kind \"{kind}\"");
     match kind {
         "uniform" => {
             t.allow(&["kind", "velocity"], &what)?;
-            Ok(CarrierSpec::Uniform { velocity: t.req("velocity", "the gas velocity [ux, uy] (m/s)")?.vec2("m/s")? })
+            Ok(CarrierSpec::Uniform {
+                velocity: t
+                    .req("velocity", "the gas velocity [ux, uy] (m/s)")?
+                    .vec2("m/s")?,
+            })
         }
         "potential-cylinder" => {
             t.allow(&["kind", "centre", "radius", "free_stream"], &what)?;
@@ -167,19 +218,31 @@ fn carrier(t: &Tbl, scene: &Path) -> Res<CarrierSpec> {
             if free_stream.norm() == 0.0 {
                 return Err(fs.err("must be a non-zero velocity (m/s), got [0, 0]"));
             }
-            Ok(CarrierSpec::PotentialCylinder { centre, radius, free_stream })
+            Ok(CarrierSpec::PotentialCylinder {
+                centre,
+                radius,
+                free_stream,
+            })
         }
         "stagnation" => {
             t.allow(&["kind", "origin", "normal", "strain_rate"], &what)?;
-            let origin = t.req("origin", "the stagnation point [x, y] (m)")?.point("m")?;
+            let origin = t
+                .req("origin", "the stagnation point [x, y] (m)")?
+                .point("m")?;
             let nf = t.req("normal", "the wall normal [nx, ny], pointing into the flow")?;
             let n = nf.vec2("")?;
             let len = n.norm();
             if !(len > 0.0 && len.is_finite()) {
                 return Err(nf.err(format!("must be a non-zero vector, {}", nf.got())));
             }
-            let strain_rate = t.req("strain_rate", "the strain rate a (1/s)")?.positive("1/s")?;
-            Ok(CarrierSpec::Stagnation { origin, normal: n / len, strain_rate })
+            let strain_rate = t
+                .req("strain_rate", "the strain rate a (1/s)")?
+                .positive("1/s")?;
+            Ok(CarrierSpec::Stagnation {
+                origin,
+                normal: n / len,
+                strain_rate,
+            })
         }
         _ => {
             t.allow(&["kind", "file", "outside"], &what)?;
@@ -187,7 +250,10 @@ fn carrier(t: &Tbl, scene: &Path) -> Res<CarrierSpec> {
             let file = ff.name()?;
             let path = resolve(scene, file);
             if let Err(e) = std::fs::metadata(&path) {
-                return Err(ff.err(format!("cannot read carrier file \"{}\": {e}", path.display())));
+                return Err(ff.err(format!(
+                    "cannot read carrier file \"{}\": {e}",
+                    path.display()
+                )));
             }
             const OUT: &[&str] = &["error", "exit"];
             let outside = match t.get("outside") {
@@ -225,7 +291,16 @@ fn user_materials(t: &Tbl) -> Res<BTreeMap<String, Material>> {
             )));
         }
         let m = f.table()?;
-        m.allow(&["a_n", "a_n_beta_poly", "a_tau", "a_tau_poly", "a_tau_beta_poly"], "in a material")?;
+        m.allow(
+            &[
+                "a_n",
+                "a_n_beta_poly",
+                "a_tau",
+                "a_tau_poly",
+                "a_tau_beta_poly",
+            ],
+            "in a material",
+        )?;
         if m.has("a_n") && m.has("a_n_beta_poly") {
             return Err(m.err("give either `a_n` or `a_n_beta_poly`, not both"));
         }
@@ -233,7 +308,10 @@ fn user_materials(t: &Tbl) -> Res<BTreeMap<String, Material>> {
             NormalRestitution::PolynomialInBeta(p.poly4()?)
         } else if let Some(a) = m.get("a_n") {
             if a.is_str() {
-                a.choice(&["electrocorundum"], "normal restitution law (or give a constant in [0, 1])")?;
+                a.choice(
+                    &["electrocorundum"],
+                    "normal restitution law (or give a constant in [0, 1])",
+                )?;
                 NormalRestitution::Electrocorundum
             } else {
                 NormalRestitution::Constant(coefficient(&a)?)
@@ -241,8 +319,10 @@ fn user_materials(t: &Tbl) -> Res<BTreeMap<String, Material>> {
         } else {
             NormalRestitution::Electrocorundum
         };
-        let given: Vec<&str> =
-            ["a_tau", "a_tau_poly", "a_tau_beta_poly"].into_iter().filter(|k| m.has(k)).collect();
+        let given: Vec<&str> = ["a_tau", "a_tau_poly", "a_tau_beta_poly"]
+            .into_iter()
+            .filter(|k| m.has(k))
+            .collect();
         if given.len() != 1 {
             return Err(m.err(format!(
                 "give exactly one of `a_tau` (constant in [0, 1]), `a_tau_poly` ([C0, C1, C2, C3] in x = (π/2 − β)²) or `a_tau_beta_poly` ([c0, c1, c2, c3] in β, rad); found {}",
@@ -251,7 +331,9 @@ fn user_materials(t: &Tbl) -> Res<BTreeMap<String, Material>> {
         }
         let tangential = match given[0] {
             "a_tau" => TangentialRestitution::Constant(coefficient(&m.req("a_tau", "")?)?),
-            "a_tau_poly" => TangentialRestitution::PolynomialInGrazing(m.req("a_tau_poly", "")?.poly4()?),
+            "a_tau_poly" => {
+                TangentialRestitution::PolynomialInGrazing(m.req("a_tau_poly", "")?.poly4()?)
+            }
             _ => TangentialRestitution::PolynomialInBeta(m.req("a_tau_beta_poly", "")?.poly4()?),
         };
         out.insert(name, Material { normal, tangential });
@@ -270,18 +352,28 @@ fn impact_model(t: &Tbl) -> Res<ImpactModel> {
     };
     let what = format!("for impact model \"{model}\"");
     let restitution = |t: &Tbl| -> Res<f64> {
-        coefficient(&t.req("restitution", &format!("the constant normal restitution in [0, 1] {what}"))?)
+        coefficient(&t.req(
+            "restitution",
+            &format!("the constant normal restitution in [0, 1] {what}"),
+        )?)
     };
     Ok(match model {
         "classical" => {
             t.allow(&["model", "restitution"], &what)?;
-            ImpactModel::Classical { restitution: restitution(t)? }
+            ImpactModel::Classical {
+                restitution: restitution(t)?,
+            }
         }
         "hard-sphere" => {
             t.allow(&["model", "restitution", "friction"], &what)?;
             let restitution = restitution(t)?;
-            let friction = t.req("friction", "the Coulomb friction coefficient μ_f >= 0")?.non_negative("")?;
-            ImpactModel::HardSphere { restitution, friction }
+            let friction = t
+                .req("friction", "the Coulomb friction coefficient μ_f >= 0")?
+                .non_negative("")?;
+            ImpactModel::HardSphere {
+                restitution,
+                friction,
+            }
         }
         _ => {
             t.allow(&["model"], &what)?;
@@ -295,8 +387,18 @@ fn impact_model(t: &Tbl) -> Res<ImpactModel> {
     })
 }
 
-fn bodies(f: &Field, materials: &BTreeMap<String, Material>, default_model: ImpactModel) -> Res<Vec<Body>> {
-    const SHAPES: &[&str] = &["circle", "rectangle", "convex-polygon", "polygon", "polyline"];
+fn bodies(
+    f: &Field,
+    materials: &BTreeMap<String, Material>,
+    default_model: ImpactModel,
+) -> Res<Vec<Body>> {
+    const SHAPES: &[&str] = &[
+        "circle",
+        "rectangle",
+        "convex-polygon",
+        "polygon",
+        "polyline",
+    ];
     let mut out: Vec<Body> = Vec::new();
     for (i, t) in f.tables()?.iter().enumerate() {
         let shape_f = t.req("shape", &format!("the body shape, one of {}", list(SHAPES)))?;
@@ -306,7 +408,9 @@ fn bodies(f: &Field, materials: &BTreeMap<String, Material>, default_model: Impa
             "rectangle" => &["width", "height"],
             _ => &["vertices"],
         };
-        let mut allowed = vec!["name", "shape", "position", "rotation", "material", "impact"];
+        let mut allowed = vec![
+            "name", "shape", "position", "rotation", "material", "impact",
+        ];
         allowed.extend_from_slice(shape_keys);
         t.allow(&allowed, &format!("for a {shape_name} body"))?;
 
@@ -314,20 +418,31 @@ fn bodies(f: &Field, materials: &BTreeMap<String, Material>, default_model: Impa
             Some(nf) => {
                 let n = nf.name()?.to_string();
                 if out.iter().any(|b| b.name == n) {
-                    return Err(nf.err(format!("body name \"{n}\" is used twice; names must be unique")));
+                    return Err(nf.err(format!(
+                        "body name \"{n}\" is used twice; names must be unique"
+                    )));
                 }
                 n
             }
             None => format!("body-{i}"),
         };
         let shape = match shape_name {
-            "circle" => Shape::Circle { radius: t.req("radius", "the circle radius (m)")?.positive("m")? },
+            "circle" => Shape::Circle {
+                radius: t.req("radius", "the circle radius (m)")?.positive("m")?,
+            },
             "rectangle" => Shape::Rectangle {
-                width: t.req("width", "the rectangle width along the body x axis (m)")?.positive("m")?,
-                height: t.req("height", "the rectangle height along the body y axis (m)")?.positive("m")?,
+                width: t
+                    .req("width", "the rectangle width along the body x axis (m)")?
+                    .positive("m")?,
+                height: t
+                    .req("height", "the rectangle height along the body y axis (m)")?
+                    .positive("m")?,
             },
             _ => {
-                let vf = t.req("vertices", "the vertices [[x, y], ...] in the body frame (m)")?;
+                let vf = t.req(
+                    "vertices",
+                    "the vertices [[x, y], ...] in the body frame (m)",
+                )?;
                 let vertices = vf.points("m")?;
                 let checked = match shape_name {
                     "polyline" => check_polyline(&vertices),
@@ -349,9 +464,14 @@ fn bodies(f: &Field, materials: &BTreeMap<String, Material>, default_model: Impa
             Some(r) => r.number("rad")?,
             None => 0.0,
         };
-        let mf = t.req("material", "the wall material: a built-in name or a `[materials.NAME]` table")?;
+        let mf = t.req(
+            "material",
+            "the wall material: a built-in name or a `[materials.NAME]` table",
+        )?;
         let material_name = mf.name()?.to_string();
-        let material = match builtin_material(&material_name).or_else(|| materials.get(&material_name).copied()) {
+        let material = match builtin_material(&material_name)
+            .or_else(|| materials.get(&material_name).copied())
+        {
             Some(m) => m,
             None => {
                 let mut known: Vec<&str> = BUILTIN_MATERIALS.to_vec();
@@ -366,14 +486,29 @@ fn bodies(f: &Field, materials: &BTreeMap<String, Material>, default_model: Impa
             Some(m) => impact_model(&m.table()?)?,
             None => default_model,
         };
-        out.push(Body { name, def: BodyDef { shape, position, rotation }, material_name, material, model });
+        out.push(Body {
+            name,
+            def: BodyDef {
+                shape,
+                position,
+                rotation,
+            },
+            material_name,
+            material,
+            model,
+        });
     }
     Ok(out)
 }
 
 fn particles(t: &Tbl) -> Res<Particles> {
-    t.allow(&["density", "diameter", "initial_spin", "contact"], "in [particles]")?;
-    let density = t.req("density", "the particle material density (kg/m³)")?.positive("kg/m³")?;
+    t.allow(
+        &["density", "diameter", "initial_spin", "contact"],
+        "in [particles]",
+    )?;
+    let density = t
+        .req("density", "the particle material density (kg/m³)")?
+        .positive("kg/m³")?;
     let df = t.req("diameter", "a diameter (m) or a table with `distribution`")?;
     let diameter = if df.is_table() {
         diameter_distribution(&df.table()?)?
@@ -391,13 +526,21 @@ fn particles(t: &Tbl) -> Res<Particles> {
         },
         None => ContactRadius::Actual,
     };
-    Ok(Particles { density, diameter, initial_spin, contact })
+    Ok(Particles {
+        density,
+        diameter,
+        initial_spin,
+        contact,
+    })
 }
 
 fn diameter_distribution(t: &Tbl) -> Res<DiameterSpec> {
     const DISTS: &[&str] = &["uniform", "log-normal"];
     let dist = t
-        .req("distribution", &format!("the diameter distribution, one of {}", list(DISTS)))?
+        .req(
+            "distribution",
+            &format!("the diameter distribution, one of {}", list(DISTS)),
+        )?
         .choice(DISTS, "diameter distribution")?;
     let what = format!("for diameter distribution \"{dist}\"");
     let bounds = |t: &Tbl| -> Res<(f64, f64)> {
@@ -405,7 +548,10 @@ fn diameter_distribution(t: &Tbl) -> Res<DiameterSpec> {
         let mf = t.req("max", "the largest diameter (m)")?;
         let max = mf.positive("m")?;
         if max <= min {
-            return Err(mf.err(format!("must exceed `{}.min` = {min} m, got {max} m", t.key())));
+            return Err(mf.err(format!(
+                "must exceed `{}.min` = {min} m, got {max} m",
+                t.key()
+            )));
         }
         Ok((min, max))
     };
@@ -420,25 +566,40 @@ fn diameter_distribution(t: &Tbl) -> Res<DiameterSpec> {
         let sf = t.req("sigma_g", "the geometric standard deviation (> 1)")?;
         let sigma_g = sf.number("")?;
         if sigma_g <= 1.0 {
-            return Err(sf.err(format!("must be a number > 1 (geometric standard deviation), {}", sf.got())));
+            return Err(sf.err(format!(
+                "must be a number > 1 (geometric standard deviation), {}",
+                sf.got()
+            )));
         }
         let (min, max) = bounds(t)?;
         if !(min <= median && median <= max) {
-            return Err(medf.err(format!("must lie in [min, max] = [{min}, {max}] m, got {median} m")));
+            return Err(medf.err(format!(
+                "must lie in [min, max] = [{min}, {max}] m, got {median} m"
+            )));
         }
-        Ok(DiameterSpec::LogNormal { median, sigma_g, min, max })
+        Ok(DiameterSpec::LogNormal {
+            median,
+            sigma_g,
+            min,
+            max,
+        })
     }
 }
 
 fn initial_velocity(f: &Field) -> Res<InitialVelocity> {
     if f.is_str() {
-        f.choice(&["gas"], "initial velocity (or give [vx, vy] or a table with `min` and `max`)")?;
+        f.choice(
+            &["gas"],
+            "initial velocity (or give [vx, vy] or a table with `min` and `max`)",
+        )?;
         return Ok(InitialVelocity::Gas);
     }
     if f.is_table() {
         let t = f.table()?;
         t.allow(&["min", "max"], "for a uniform random initial velocity")?;
-        let min = t.req("min", "the smallest velocity [vx, vy] (m/s)")?.vec2("m/s")?;
+        let min = t
+            .req("min", "the smallest velocity [vx, vy] (m/s)")?
+            .vec2("m/s")?;
         let mf = t.req("max", "the largest velocity [vx, vy] (m/s)")?;
         let max = mf.vec2("m/s")?;
         if max.x < min.x || max.y < min.y {
@@ -483,11 +644,19 @@ fn injectors(f: &Field, domain: &Domain, bodies: &[Body], scene: &Path) -> Res<V
     }
     let mut out = Vec::new();
     for t in &tables {
-        let kind = t.req("kind", &format!("the injector kind, one of {}", list(KINDS)))?.choice(KINDS, "injector kind")?;
+        let kind = t
+            .req(
+                "kind",
+                &format!("the injector kind, one of {}", list(KINDS)),
+            )?
+            .choice(KINDS, "injector kind")?;
         let what = format!("for a {kind} injector");
         let inj = match kind {
             "line" => {
-                t.allow(&["kind", "start", "end", "count", "spacing", "velocity"], &what)?;
+                t.allow(
+                    &["kind", "start", "end", "count", "spacing", "velocity"],
+                    &what,
+                )?;
                 let sf = t.req("start", "the first end of the line [x, y] (m)")?;
                 let start = sf.point("m")?;
                 inside_domain(&sf, start, domain)?;
@@ -495,9 +664,14 @@ fn injectors(f: &Field, domain: &Domain, bodies: &[Body], scene: &Path) -> Res<V
                 let end = ef.point("m")?;
                 inside_domain(&ef, end, domain)?;
                 if start == end {
-                    return Err(ef.err("must differ from `start` (use kind = \"point\" for a point source)"));
+                    return Err(ef.err(
+                        "must differ from `start` (use kind = \"point\" for a point source)",
+                    ));
                 }
-                if let Some(b) = bodies.iter().find(|b| segment_strictly_inside(&b.def, start, end)) {
+                if let Some(b) = bodies
+                    .iter()
+                    .find(|b| segment_strictly_inside(&b.def, start, end))
+                {
                     return Err(sf.err(format!(
                         "the injection line lies entirely inside body \"{}\"; no particle could be injected",
                         b.name
@@ -511,8 +685,16 @@ fn injectors(f: &Field, domain: &Domain, bodies: &[Body], scene: &Path) -> Res<V
                     },
                     None => Spacing::Even,
                 };
-                let velocity = initial_velocity(&t.req("velocity", "\"gas\", [vx, vy] (m/s) or { min, max }")?)?;
-                Injector::Line { start, end, count, spacing, velocity }
+                let velocity = initial_velocity(
+                    &t.req("velocity", "\"gas\", [vx, vy] (m/s) or { min, max }")?,
+                )?;
+                Injector::Line {
+                    start,
+                    end,
+                    count,
+                    spacing,
+                    velocity,
+                }
             }
             "point" => {
                 t.allow(&["kind", "at", "count", "velocity"], &what)?;
@@ -520,15 +702,27 @@ fn injectors(f: &Field, domain: &Domain, bodies: &[Body], scene: &Path) -> Res<V
                 let at = af.point("m")?;
                 inside_domain(&af, at, domain)?;
                 if let Some(b) = bodies.iter().find(|b| point_strictly_inside(&b.def, at)) {
-                    return Err(af.err(format!("the injection point lies inside body \"{}\"", b.name)));
+                    return Err(af.err(format!(
+                        "the injection point lies inside body \"{}\"",
+                        b.name
+                    )));
                 }
                 let count = count(t)?;
-                let velocity = initial_velocity(&t.req("velocity", "\"gas\", [vx, vy] (m/s) or { min, max }")?)?;
-                Injector::Point { at, count, velocity }
+                let velocity = initial_velocity(
+                    &t.req("velocity", "\"gas\", [vx, vy] (m/s) or { min, max }")?,
+                )?;
+                Injector::Point {
+                    at,
+                    count,
+                    velocity,
+                }
             }
             _ => {
                 t.allow(&["kind", "file"], &what)?;
-                let ff = t.req("file", "the CSV file (columns x, y, vx, vy, omega, diameter)")?;
+                let ff = t.req(
+                    "file",
+                    "the CSV file (columns x, y, vx, vy, omega, diameter)",
+                )?;
                 let path = resolve(scene, ff.name()?);
                 let rows = read_csv(&ff, &path, domain)?;
                 Injector::Csv { path, rows }
@@ -544,26 +738,46 @@ pub const CSV_COLUMNS: [&str; 6] = ["x", "y", "vx", "vy", "omega", "diameter"];
 
 fn read_csv(ff: &Field, path: &Path, domain: &Domain) -> Res<Vec<CsvParticle>> {
     let at = ff.ctx.at(&ff.span());
-    let csv_err = |row: u64, column: &str, message: String| SceneError::Csv {
-        csv: path.to_path_buf(),
-        row,
-        column: column.to_string(),
-        message,
-        at: at.clone(),
-        key: ff.key.clone(),
+    let csv_err = |row: u64, column: &str, message: String| {
+        SceneError::Csv(Box::new(CsvError {
+            csv: path.to_path_buf(),
+            row,
+            column: column.to_string(),
+            message,
+            at: at.clone(),
+            key: ff.key.clone(),
+        }))
     };
     let text = std::fs::read_to_string(path)
         .map_err(|e| ff.err(format!("cannot read CSV file \"{}\": {e}", path.display())))?;
-    let mut rdr = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
-    let header = rdr.headers().map_err(|e| csv_err(1, "(header)", format!("cannot read the header: {e}")))?.clone();
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let header = rdr
+        .headers()
+        .map_err(|e| csv_err(1, "(header)", format!("cannot read the header: {e}")))?
+        .clone();
     let mut idx = [0usize; 6];
     for (k, col) in CSV_COLUMNS.iter().enumerate() {
         idx[k] = header.iter().position(|h| h == *col).ok_or_else(|| {
-            csv_err(1, col, format!("missing column; the header must name the columns {}", list(&CSV_COLUMNS)))
+            csv_err(
+                1,
+                col,
+                format!(
+                    "missing column; the header must name the columns {}",
+                    list(&CSV_COLUMNS)
+                ),
+            )
         })?;
     }
     if let Some(extra) = header.iter().find(|h| !CSV_COLUMNS.contains(h)) {
-        return Err(csv_err(1, extra, format!("unknown column; allowed columns: {}", list(&CSV_COLUMNS))));
+        return Err(csv_err(
+            1,
+            extra,
+            format!("unknown column; allowed columns: {}", list(&CSV_COLUMNS)),
+        ));
     }
     let units = ["m", "m", "m/s", "m/s", "rad/s", "m"];
     let mut rows = Vec::new();
@@ -577,19 +791,35 @@ fn read_csv(ff: &Field, path: &Path, domain: &Domain) -> Res<Vec<CsvParticle>> {
         for k in 0..6 {
             let cell = rec.get(idx[k]).unwrap_or("");
             let x: f64 = cell.parse().map_err(|_| {
-                csv_err(line, CSV_COLUMNS[k], format!("must be a finite number ({}), got \"{cell}\"", units[k]))
+                csv_err(
+                    line,
+                    CSV_COLUMNS[k],
+                    format!("must be a finite number ({}), got \"{cell}\"", units[k]),
+                )
             })?;
             if !x.is_finite() {
-                return Err(csv_err(line, CSV_COLUMNS[k], format!("must be a finite number ({}), got \"{cell}\"", units[k])));
+                return Err(csv_err(
+                    line,
+                    CSV_COLUMNS[k],
+                    format!("must be a finite number ({}), got \"{cell}\"", units[k]),
+                ));
             }
             v[k] = x;
         }
         if v[5] <= 0.0 {
-            return Err(csv_err(line, "diameter", format!("must be a positive finite number (m), got {}", v[5])));
+            return Err(csv_err(
+                line,
+                "diameter",
+                format!("must be a positive finite number (m), got {}", v[5]),
+            ));
         }
         let p = Point2::new(v[0], v[1]);
         if !domain.contains(&p) {
-            let col = if p.x < domain.min.x || p.x > domain.max.x { "x" } else { "y" };
+            let col = if p.x < domain.min.x || p.x > domain.max.x {
+                "x"
+            } else {
+                "y"
+            };
             return Err(csv_err(
                 line,
                 col,
@@ -599,20 +829,36 @@ fn read_csv(ff: &Field, path: &Path, domain: &Domain) -> Res<Vec<CsvParticle>> {
                 ),
             ));
         }
-        rows.push(CsvParticle { x: v[0], y: v[1], vx: v[2], vy: v[3], omega: v[4], diameter: v[5] });
+        rows.push(CsvParticle {
+            x: v[0],
+            y: v[1],
+            vx: v[2],
+            vy: v[3],
+            omega: v[4],
+            diameter: v[5],
+        });
     }
     if rows.is_empty() {
-        return Err(ff.err(format!("the CSV file \"{}\" has no particle rows", path.display())));
+        return Err(ff.err(format!(
+            "the CSV file \"{}\" has no particle rows",
+            path.display()
+        )));
     }
     Ok(rows)
 }
 
 fn effects(t: &Tbl) -> Res<Effects> {
-    t.allow(&["drag", "lift", "spin_torque", "gravity", "saffman"], "in [effects]")?;
+    t.allow(
+        &["drag", "lift", "spin_torque", "gravity", "saffman"],
+        "in [effects]",
+    )?;
     const DRAG: &[&str] = &["stokes", "schiller-naumann"];
     const LIFT: &[&str] = &["none", "rubinow-keller", "oesterle-bui-dinh"];
     const TORQUE: &[&str] = &["none", "stokes", "dennis"];
-    let drag = match t.req("drag", &format!("the drag law, one of {}", list(DRAG)))?.choice(DRAG, "drag law")? {
+    let drag = match t
+        .req("drag", &format!("the drag law, one of {}", list(DRAG)))?
+        .choice(DRAG, "drag law")?
+    {
         "stokes" => DragLaw::Stokes,
         _ => DragLaw::SchillerNaumann,
     };
@@ -640,7 +886,13 @@ fn effects(t: &Tbl) -> Res<Effects> {
         Some(f) => f.boolean()?,
         None => false,
     };
-    Ok(Effects { drag, lift, torque, saffman, gravity })
+    Ok(Effects {
+        drag,
+        lift,
+        torque,
+        saffman,
+        gravity,
+    })
 }
 
 /// Default tolerances of `dopri5` (documented in `configs/README.md`).
@@ -652,11 +904,24 @@ pub const DEFAULT_ATOL_SPIN: f64 = 1e-3;
 fn integrator(t: &Tbl) -> Res<IntegratorKind> {
     const METHODS: &[&str] = &["euler", "rk4", "dopri5", "exponential"];
     let method = t
-        .req("method", &format!("the integration method, one of {}", list(METHODS)))?
+        .req(
+            "method",
+            &format!("the integration method, one of {}", list(METHODS)),
+        )?
         .choice(METHODS, "integration method")?;
     let what = format!("for method \"{method}\"");
     if method == "dopri5" {
-        t.allow(&["method", "rtol", "atol_position", "atol_velocity", "atol_spin", "max_step"], &what)?;
+        t.allow(
+            &[
+                "method",
+                "rtol",
+                "atol_position",
+                "atol_velocity",
+                "atol_spin",
+                "max_step",
+            ],
+            &what,
+        )?;
         let rtol = match t.get("rtol") {
             Some(f) => f.in_range(0.0, 1.0, true, true, "")?,
             None => DEFAULT_RTOL,
@@ -674,10 +939,16 @@ fn integrator(t: &Tbl) -> Res<IntegratorKind> {
             Some(f) => f.positive("s")?,
             None => f64::INFINITY,
         };
-        return Ok(IntegratorKind::Dopri5 { rtol, atol: StateVec::new(ap, ap, av, av, aw), max_step });
+        return Ok(IntegratorKind::Dopri5 {
+            rtol,
+            atol: StateVec::new(ap, ap, av, av, aw),
+            max_step,
+        });
     }
     t.allow(&["method", "step"], &what)?;
-    let step = t.req("step", &format!("the fixed time step (s) {what}"))?.positive("s")?;
+    let step = t
+        .req("step", &format!("the fixed time step (s) {what}"))?
+        .positive("s")?;
     Ok(match method {
         "euler" => IntegratorKind::Euler { step },
         "rk4" => IntegratorKind::Rk4 { step },
@@ -691,12 +962,26 @@ pub const DEFAULT_REST_SPEED: f64 = 1e-3;
 pub const DEFAULT_CONTACT_TOLERANCE: f64 = 1e-6;
 
 fn limits(t: &Tbl) -> Res<Limits> {
-    t.allow(&["max_time", "max_impacts", "rest_speed", "contact_tolerance"], "in [limits]")?;
-    let max_time = t.req("max_time", "the simulated time after which a particle is timed out (s)")?.positive("s")?;
+    t.allow(
+        &["max_time", "max_impacts", "rest_speed", "contact_tolerance"],
+        "in [limits]",
+    )?;
+    let max_time = t
+        .req(
+            "max_time",
+            "the simulated time after which a particle is timed out (s)",
+        )?
+        .positive("s")?;
     let max_impacts = match t.get("max_impacts") {
         Some(f) => {
             let n = f.integer_at_least(1)?;
-            u32::try_from(n).map_err(|_| f.err(format!("must be an integer in [1, {}], {}", u32::MAX, f.got())))?
+            u32::try_from(n).map_err(|_| {
+                f.err(format!(
+                    "must be an integer in [1, {}], {}",
+                    u32::MAX,
+                    f.got()
+                ))
+            })?
         }
         None => DEFAULT_MAX_IMPACTS,
     };
@@ -708,7 +993,12 @@ fn limits(t: &Tbl) -> Res<Limits> {
         Some(f) => f.in_range(0.0, 1.0, true, true, "relative to the particle radius")?,
         None => DEFAULT_CONTACT_TOLERANCE,
     };
-    Ok(Limits { max_time, max_impacts, rest_speed, contact_tolerance })
+    Ok(Limits {
+        max_time,
+        max_impacts,
+        rest_speed,
+        contact_tolerance,
+    })
 }
 
 /// An output file name: relative, no `..`, ending in `.hdf`.
@@ -718,7 +1008,14 @@ fn output_file(t: &Tbl, default: &str) -> Res<PathBuf> {
     };
     let s = f.name()?;
     let p = PathBuf::from(s);
-    if p.is_absolute() || p.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_) | Component::RootDir)) {
+    if p.is_absolute()
+        || p.components().any(|c| {
+            matches!(
+                c,
+                Component::ParentDir | Component::Prefix(_) | Component::RootDir
+            )
+        })
+    {
         return Err(f.err(format!(
             "must be a file name relative to the run's output directory (no absolute path, no `..`), got \"{s}\""
         )));
@@ -748,11 +1045,18 @@ fn output_section<'a, 'i>(f: &Field<'a, 'i>) -> Res<Option<Tbl<'a, 'i>>> {
 
 fn output(t: &Tbl, domain: &Domain) -> Res<OutputSpec> {
     t.allow(&["trajectories", "impacts", "concentration"], "in [output]")?;
-    let mut spec = OutputSpec { trajectories: None, impacts: None, concentration: None };
+    let mut spec = OutputSpec {
+        trajectories: None,
+        impacts: None,
+        concentration: None,
+    };
     let mut used: Vec<(PathBuf, String)> = Vec::new();
     let mut claim = |file: &PathBuf, t: &Tbl| -> Res<()> {
         if let Some((_, other)) = used.iter().find(|(p, _)| p == file) {
-            return Err(t.err(format!("writes \"{}\", which `{other}` writes too; give each output its own file", file.display())));
+            return Err(t.err(format!(
+                "writes \"{}\", which `{other}` writes too; give each output its own file",
+                file.display()
+            )));
         }
         used.push((file.clone(), t.key().to_string()));
         Ok(())
@@ -760,15 +1064,30 @@ fn output(t: &Tbl, domain: &Domain) -> Res<OutputSpec> {
     if let Some(f) = t.get("trajectories")
         && let Some(tt) = output_section(&f)?
     {
-        tt.allow(&["file", "every_steps", "every_dt", "impacts_only"], "in [output.trajectories]")?;
+        tt.allow(
+            &["file", "every_steps", "every_dt", "impacts_only"],
+            "in [output.trajectories]",
+        )?;
         let file = output_file(&tt, "trajectories.hdf")?;
-        let given: Vec<&str> = ["every_steps", "every_dt", "impacts_only"].into_iter().filter(|k| tt.has(k)).collect();
+        let given: Vec<&str> = ["every_steps", "every_dt", "impacts_only"]
+            .into_iter()
+            .filter(|k| tt.has(k))
+            .collect();
         if given.len() > 1 {
-            return Err(tt.err(format!("give at most one of `every_steps`, `every_dt`, `impacts_only`; found {}", list(&given))));
+            return Err(tt.err(format!(
+                "give at most one of `every_steps`, `every_dt`, `impacts_only`; found {}",
+                list(&given)
+            )));
         }
         let sampling = if let Some(f) = tt.get("every_steps") {
             let n = f.integer_at_least(1)?;
-            Sampling::EverySteps(u32::try_from(n).map_err(|_| f.err(format!("must be an integer in [1, {}], {}", u32::MAX, f.got())))?)
+            Sampling::EverySteps(u32::try_from(n).map_err(|_| {
+                f.err(format!(
+                    "must be an integer in [1, {}], {}",
+                    u32::MAX,
+                    f.got()
+                ))
+            })?)
         } else if let Some(f) = tt.get("every_dt") {
             Sampling::EveryDt(f.positive("s")?)
         } else if let Some(f) = tt.get("impacts_only") {
@@ -793,7 +1112,10 @@ fn output(t: &Tbl, domain: &Domain) -> Res<OutputSpec> {
     if let Some(f) = t.get("concentration")
         && let Some(ct) = output_section(&f)?
     {
-        ct.allow(&["file", "nx", "ny", "min", "max"], "in [output.concentration]")?;
+        ct.allow(
+            &["file", "nx", "ny", "min", "max"],
+            "in [output.concentration]",
+        )?;
         let file = output_file(&ct, "concentration.hdf")?;
         let min = match ct.get("min") {
             Some(f) => f.point("m")?,
@@ -803,21 +1125,29 @@ fn output(t: &Tbl, domain: &Domain) -> Res<OutputSpec> {
             Some(f) => {
                 let m = f.point("m")?;
                 if !(min.x < m.x && min.y < m.y) {
-                    return Err(f.err(format!("must exceed `min` = [{}, {}] in both coordinates, got [{}, {}]", min.x, min.y, m.x, m.y)));
+                    return Err(f.err(format!(
+                        "must exceed `min` = [{}, {}] in both coordinates, got [{}, {}]",
+                        min.x, min.y, m.x, m.y
+                    )));
                 }
                 m
             }
             None => domain.max,
         };
         if !(min.x < max.x && min.y < max.y) {
-            return Err(ct.err(format!("the grid min [{}, {}] must be below max [{}, {}] in both coordinates", min.x, min.y, max.x, max.y)));
+            return Err(ct.err(format!(
+                "the grid min [{}, {}] must be below max [{}, {}] in both coordinates",
+                min.x, min.y, max.x, max.y
+            )));
         }
         let cells = |k: &str| -> Res<Option<usize>> {
             match ct.get(k) {
                 Some(f) => {
                     let n = f.integer_at_least(1)?;
                     if n > 1_000_000 {
-                        return Err(f.err(format!("must be an integer in [1, 1000000], {}", f.got())));
+                        return Err(
+                            f.err(format!("must be an integer in [1, 1000000], {}", f.got()))
+                        );
                     }
                     Ok(Some(n as usize))
                 }
@@ -832,7 +1162,13 @@ fn output(t: &Tbl, domain: &Domain) -> Res<OutputSpec> {
             (None, None) => (200, square_cells(200, size.y / size.x)),
         };
         claim(&file, &ct)?;
-        spec.concentration = Some(ConcentrationOutput { file, nx, ny, min, max });
+        spec.concentration = Some(ConcentrationOutput {
+            file,
+            nx,
+            ny,
+            min,
+            max,
+        });
     }
     Ok(spec)
 }

@@ -20,7 +20,11 @@ impl Location {
     /// The location of byte `offset` of `text` (clamped to the text).
     pub fn of_offset(path: &Path, text: &str, offset: usize) -> Self {
         let (line, column) = line_col(text, offset);
-        Self { path: path.to_path_buf(), line, column }
+        Self {
+            path: path.to_path_buf(),
+            line,
+            column,
+        }
     }
 }
 
@@ -60,11 +64,14 @@ pub enum SceneError {
     Syntax { at: Location, message: String },
     /// A value (or a missing or unknown key) is not allowed.
     #[error("{at}: {key}: {message}")]
-    Invalid { at: Location, key: String, message: String },
-    /// A row of a CSV injector file is not allowed. `row` is the CSV file's line number
-    /// (the header is line 1); `at` and `key` name the scene key that named the file.
-    #[error("{}:{row}: column `{column}`: {message} (CSV file of {key} at {at})", csv.display())]
-    Csv { csv: PathBuf, row: u64, column: String, message: String, at: Location, key: String },
+    Invalid {
+        at: Location,
+        key: String,
+        message: String,
+    },
+    /// A row (or the header) of a CSV injector file is not allowed.
+    #[error("{0}")]
+    Csv(Box<CsvError>),
 }
 
 impl SceneError {
@@ -72,17 +79,32 @@ impl SceneError {
     pub fn location(&self) -> Option<&Location> {
         match self {
             Self::Read { .. } => None,
-            Self::Syntax { at, .. } | Self::Invalid { at, .. } | Self::Csv { at, .. } => Some(at),
+            Self::Syntax { at, .. } | Self::Invalid { at, .. } => Some(at),
+            Self::Csv(c) => Some(&c.at),
         }
     }
 
     /// The dotted key the error is about (`particles.diameter`, `bodies[0].vertices`), if any.
     pub fn key(&self) -> Option<&str> {
         match self {
-            Self::Invalid { key, .. } | Self::Csv { key, .. } => Some(key),
+            Self::Invalid { key, .. } => Some(key),
+            Self::Csv(c) => Some(&c.key),
             _ => None,
         }
     }
+}
+
+/// What is wrong in a CSV injector file. `row` is the CSV file's line number (the header is
+/// line 1); `at` and `key` name the scene key that named the file.
+#[derive(Debug, thiserror::Error)]
+#[error("{}:{row}: column `{column}`: {message} (CSV file of {key} at {at})", csv.display())]
+pub struct CsvError {
+    pub csv: PathBuf,
+    pub row: u64,
+    pub column: String,
+    pub message: String,
+    pub at: Location,
+    pub key: String,
 }
 
 /// The scene file and its text, for turning spans into errors.
@@ -97,8 +119,17 @@ impl<'t> Ctx<'t> {
         Location::of_offset(self.path, self.text, span.start)
     }
 
-    pub fn invalid(&self, span: &Range<usize>, key: &str, message: impl Into<String>) -> SceneError {
-        SceneError::Invalid { at: self.at(span), key: key.to_string(), message: message.into() }
+    pub fn invalid(
+        &self,
+        span: &Range<usize>,
+        key: &str,
+        message: impl Into<String>,
+    ) -> SceneError {
+        SceneError::Invalid {
+            at: self.at(span),
+            key: key.to_string(),
+            message: message.into(),
+        }
     }
 
     /// The source text of a span, on one line and shortened, to show as "got …".

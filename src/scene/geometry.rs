@@ -115,27 +115,44 @@ pub fn segments_intersect(p1: Point2, p2: Point2, q1: Point2, q2: Point2, eps: f
         || (d4 == 0 && on_segment(p1, p2, q2))
 }
 
-/// Check a closed polygon: ≥ 3 vertices, all distinct, non-zero area, simple (no two edges meet
-/// except neighbours at their shared vertex, and no edge folds back onto its neighbour), and,
-/// when `convex`, turning the same way at every vertex (straight turns allowed).
+/// Check a closed polygon: ≥ 3 vertices, all distinct, not all on one line (zero area), simple
+/// (no two edges meet except neighbours at their shared vertex, and no edge folds back onto its
+/// neighbour), and, when `convex`, turning the same way at every vertex (straight turns
+/// allowed). Checked in that order, so a bow tie (zero net area) is reported as
+/// self-intersecting.
 pub fn check_polygon(v: &[Point2], convex: bool) -> Result<(), PolygonError> {
     let n = v.len();
     if n < 3 {
-        return Err(PolygonError::TooFewVertices { found: n, needed: 3 });
+        return Err(PolygonError::TooFewVertices {
+            found: n,
+            needed: 3,
+        });
     }
     let l = extent(v);
     for i in 0..n {
         for j in i + 1..n {
             if (v[i] - v[j]).norm() <= REL_TOL * l {
-                return Err(PolygonError::DuplicateVertices { first: i, second: j });
+                return Err(PolygonError::DuplicateVertices {
+                    first: i,
+                    second: j,
+                });
             }
         }
     }
-    let area = signed_area(v);
-    if area.abs() <= REL_TOL * l * l {
-        return Err(PolygonError::ZeroArea { area: area.abs() });
-    }
     let eps = REL_TOL * l * l;
+    // All vertices on one line (checked against the vertex farthest from v[0]): degenerate.
+    let far = v.iter().copied().fold(v[0], |a, p| {
+        if (p - v[0]).norm() > (a - v[0]).norm() {
+            p
+        } else {
+            a
+        }
+    });
+    if v.iter().all(|p| cross(far - v[0], p - v[0]).abs() <= eps) {
+        return Err(PolygonError::ZeroArea {
+            area: signed_area(v).abs(),
+        });
+    }
     let edge = |i: usize| (v[i], v[(i + 1) % n]);
     for i in 0..n {
         for j in i + 1..n {
@@ -145,14 +162,29 @@ pub fn check_polygon(v: &[Point2], convex: bool) -> Result<(), PolygonError> {
             if adjacent {
                 // Neighbours share one vertex; they are wrong only if they fold back on each
                 // other (collinear and pointing in opposite directions).
-                let (d_a, d_b) = if j == i + 1 { (a2 - a1, b2 - b1) } else { (b2 - b1, a2 - a1) };
+                let (d_a, d_b) = if j == i + 1 {
+                    (a2 - a1, b2 - b1)
+                } else {
+                    (b2 - b1, a2 - a1)
+                };
                 if cross(d_a, d_b).abs() <= eps && d_a.dot(&d_b) < 0.0 {
-                    return Err(PolygonError::SelfIntersecting { edge_a: i, edge_b: j });
+                    return Err(PolygonError::SelfIntersecting {
+                        edge_a: i,
+                        edge_b: j,
+                    });
                 }
             } else if segments_intersect(a1, a2, b1, b2, eps) {
-                return Err(PolygonError::SelfIntersecting { edge_a: i, edge_b: j });
+                return Err(PolygonError::SelfIntersecting {
+                    edge_a: i,
+                    edge_b: j,
+                });
             }
         }
+    }
+    // A simple polygon that is not collinear encloses an area; keep the check as a guard.
+    let area = signed_area(v);
+    if area.abs() <= eps {
+        return Err(PolygonError::ZeroArea { area: area.abs() });
     }
     if convex {
         let sign = area.signum();
@@ -171,12 +203,18 @@ pub fn check_polygon(v: &[Point2], convex: bool) -> Result<(), PolygonError> {
 pub fn check_polyline(v: &[Point2]) -> Result<(), PolygonError> {
     let n = v.len();
     if n < 2 {
-        return Err(PolygonError::TooFewVertices { found: n, needed: 2 });
+        return Err(PolygonError::TooFewVertices {
+            found: n,
+            needed: 2,
+        });
     }
     let l = extent(v);
     for i in 0..n - 1 {
         if (v[i + 1] - v[i]).norm() <= REL_TOL * l {
-            return Err(PolygonError::DuplicateVertices { first: i, second: i + 1 });
+            return Err(PolygonError::DuplicateVertices {
+                first: i,
+                second: i + 1,
+            });
         }
     }
     Ok(())
@@ -268,11 +306,20 @@ mod tests {
     fn too_few_duplicate_and_collinear_vertices_are_rejected() {
         assert_eq!(
             check_polygon(&pts(&[(0.0, 0.0), (1.0, 0.0)]), false),
-            Err(PolygonError::TooFewVertices { found: 2, needed: 3 })
+            Err(PolygonError::TooFewVertices {
+                found: 2,
+                needed: 3
+            })
         );
         assert_eq!(
-            check_polygon(&pts(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (1.0, 0.0)]), false),
-            Err(PolygonError::DuplicateVertices { first: 1, second: 3 })
+            check_polygon(
+                &pts(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (1.0, 0.0)]),
+                false
+            ),
+            Err(PolygonError::DuplicateVertices {
+                first: 1,
+                second: 3
+            })
         );
         assert!(matches!(
             check_polygon(&pts(&[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)]), false),
@@ -281,12 +328,15 @@ mod tests {
     }
 
     #[test]
-    fn a_bow_tie_is_self_intersecting() {
+    fn a_bow_tie_is_self_intersecting_not_zero_area() {
         // Edges 0 (0,0)-(1,1) and 2 (1,0)-(0,1) cross at (0.5, 0.5).
         let bow = pts(&[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]);
         assert_eq!(
             check_polygon(&bow, false),
-            Err(PolygonError::SelfIntersecting { edge_a: 0, edge_b: 2 })
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 0,
+                edge_b: 2
+            })
         );
     }
 
@@ -294,18 +344,34 @@ mod tests {
     fn a_fold_back_spike_is_self_intersecting_and_area_is_kept() {
         // (2,0) → (3,0) → (2.5,0): edge 1 and 2 overlap going back.
         let spike = pts(&[(0.0, 0.0), (2.0, 0.0), (3.0, 0.0), (2.5, 0.0), (2.0, 1.0)]);
-        assert!(matches!(check_polygon(&spike, false), Err(PolygonError::SelfIntersecting { .. })));
+        assert!(matches!(
+            check_polygon(&spike, false),
+            Err(PolygonError::SelfIntersecting { .. })
+        ));
     }
 
     #[test]
     fn an_l_shape_is_a_valid_polygon_but_not_convex() {
-        let l = pts(&[(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)]);
+        let l = pts(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]);
         assert_eq!(check_polygon(&l, false), Ok(()));
-        assert_eq!(check_polygon(&l, true), Err(PolygonError::NotConvex { vertex: 3 }));
+        assert_eq!(
+            check_polygon(&l, true),
+            Err(PolygonError::NotConvex { vertex: 3 })
+        );
         // The reflex vertex is found in clockwise order as well.
         let mut r = l.clone();
         r.reverse();
-        assert_eq!(check_polygon(&r, true), Err(PolygonError::NotConvex { vertex: 2 }));
+        assert_eq!(
+            check_polygon(&r, true),
+            Err(PolygonError::NotConvex { vertex: 2 })
+        );
     }
 
     #[test]
@@ -317,7 +383,12 @@ mod tests {
     #[test]
     fn polygons_far_from_the_origin_keep_their_area() {
         let off = 1e6;
-        let sq = pts(&[(off, off), (off + 1e-3, off), (off + 1e-3, off + 1e-3), (off, off + 1e-3)]);
+        let sq = pts(&[
+            (off, off),
+            (off + 1e-3, off),
+            (off + 1e-3, off + 1e-3),
+            (off, off + 1e-3),
+        ]);
         assert_eq!(check_polygon(&sq, true), Ok(()));
         assert!((signed_area(&sq) - 1e-6).abs() < 1e-12);
     }
@@ -328,7 +399,10 @@ mod tests {
         assert!(check_polyline(&pts(&[(0.0, 0.0)])).is_err());
         assert_eq!(
             check_polyline(&pts(&[(0.0, 0.0), (1.0, 0.0), (1.0, 0.0)])),
-            Err(PolygonError::DuplicateVertices { first: 1, second: 2 })
+            Err(PolygonError::DuplicateVertices {
+                first: 1,
+                second: 2
+            })
         );
     }
 
@@ -337,28 +411,62 @@ mod tests {
         // A 2 × 0.2 rectangle at (1, 1) turned a quarter turn: it spans x ∈ (0.9, 1.1),
         // y ∈ (0, 2).
         let def = BodyDef {
-            shape: Shape::Rectangle { width: 2.0, height: 0.2 },
+            shape: Shape::Rectangle {
+                width: 2.0,
+                height: 0.2,
+            },
             position: Point2::new(1.0, 1.0),
             rotation: std::f64::consts::FRAC_PI_2,
         };
         assert!(point_strictly_inside(&def, Point2::new(1.05, 1.9)));
         assert!(!point_strictly_inside(&def, Point2::new(1.9, 1.05)));
-        assert!(segment_strictly_inside(&def, Point2::new(1.0, 0.5), Point2::new(1.0, 1.5)));
-        assert!(!segment_strictly_inside(&def, Point2::new(1.0, 0.5), Point2::new(1.5, 1.5)));
-        let circle =
-            BodyDef { shape: Shape::Circle { radius: 1.0 }, position: Point2::origin(), rotation: 0.0 };
-        assert!(!point_strictly_inside(&circle, Point2::new(1.0, 0.0)), "the surface is not inside");
+        assert!(segment_strictly_inside(
+            &def,
+            Point2::new(1.0, 0.5),
+            Point2::new(1.0, 1.5)
+        ));
+        assert!(!segment_strictly_inside(
+            &def,
+            Point2::new(1.0, 0.5),
+            Point2::new(1.5, 1.5)
+        ));
+        let circle = BodyDef {
+            shape: Shape::Circle { radius: 1.0 },
+            position: Point2::origin(),
+            rotation: 0.0,
+        };
+        assert!(
+            !point_strictly_inside(&circle, Point2::new(1.0, 0.0)),
+            "the surface is not inside"
+        );
         assert!(point_strictly_inside(&circle, Point2::new(0.0, 0.999)));
     }
 
     #[test]
     fn a_segment_between_two_arms_of_a_concave_polygon_is_not_inside() {
         // U shape: both ends inside the arms, the segment crosses the gap.
-        let u = pts(&[(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (2.0, 3.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]);
-        let def = BodyDef { shape: Shape::Polygon { vertices: u }, position: Point2::origin(), rotation: 0.0 };
+        let u = pts(&[
+            (0.0, 0.0),
+            (3.0, 0.0),
+            (3.0, 3.0),
+            (2.0, 3.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 3.0),
+            (0.0, 3.0),
+        ]);
+        let def = BodyDef {
+            shape: Shape::Polygon { vertices: u },
+            position: Point2::origin(),
+            rotation: 0.0,
+        };
         let (a, b) = (Point2::new(0.5, 2.0), Point2::new(2.5, 2.0));
         assert!(point_strictly_inside(&def, a) && point_strictly_inside(&def, b));
         assert!(!segment_strictly_inside(&def, a, b));
-        assert!(segment_strictly_inside(&def, Point2::new(0.5, 0.5), Point2::new(2.5, 0.5)));
+        assert!(segment_strictly_inside(
+            &def,
+            Point2::new(0.5, 0.5),
+            Point2::new(2.5, 0.5)
+        ));
     }
 }

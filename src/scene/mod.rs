@@ -24,7 +24,7 @@ mod summary;
 use std::path::{Path, PathBuf};
 
 pub use build::builtin_material;
-pub use error::{Location, SceneError, line_col};
+pub use error::{CsvError, Location, SceneError, line_col};
 
 use crate::impact::{ImpactModel, Material};
 use crate::integrate::IntegratorKind;
@@ -86,14 +86,25 @@ pub enum CarrierSpec {
     Uniform { velocity: Vec2 },
     /// Inviscid flow past a circular cylinder: centre (m), radius R (m), free stream U (m/s).
     /// u = U − U R² (…)/ρ⁴ as in `scenes.md` S1, rotated with the free-stream direction.
-    PotentialCylinder { centre: Point2, radius: f64, free_stream: Vec2 },
+    PotentialCylinder {
+        centre: Point2,
+        radius: f64,
+        free_stream: Vec2,
+    },
     /// Plane stagnation-point flow onto a wall through `origin` with unit normal `normal`
     /// (pointing into the flow): u = a (s t̂ − n n̂) with s, n the tangential and normal
     /// coordinates from `origin` and a = `strain_rate` (1/s).
-    Stagnation { origin: Point2, normal: Vec2, strain_rate: f64 },
+    Stagnation {
+        origin: Point2,
+        normal: Vec2,
+        strain_rate: f64,
+    },
     /// A gridded field from an HDF5 (VTKHDF ImageData) file; `path` is resolved relative to
     /// the scene file's directory. `outside` says what happens to a particle that leaves it.
-    Grid { path: PathBuf, outside: OutsidePolicy },
+    Grid {
+        path: PathBuf,
+        outside: OutsidePolicy,
+    },
 }
 
 /// What happens to a particle outside a gridded carrier field.
@@ -160,7 +171,12 @@ pub enum DiameterSpec {
     /// Log-normal with the given median (m) and geometric standard deviation σ_g > 1
     /// (ln d ~ N(ln median, ln σ_g)), truncated to [min, max] (m), 0 < min ≤ median ≤ max,
     /// min < max.
-    LogNormal { median: f64, sigma_g: f64, min: f64, max: f64 },
+    LogNormal {
+        median: f64,
+        sigma_g: f64,
+        min: f64,
+        max: f64,
+    },
 }
 
 impl DiameterSpec {
@@ -187,12 +203,25 @@ pub enum ContactRadius {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Injector {
     /// `count` particles on the segment start–end (m).
-    Line { start: Point2, end: Point2, count: usize, spacing: Spacing, velocity: InitialVelocity },
+    Line {
+        start: Point2,
+        end: Point2,
+        count: usize,
+        spacing: Spacing,
+        velocity: InitialVelocity,
+    },
     /// `count` particles at one point (m) (differing by diameter and/or velocity draws).
-    Point { at: Point2, count: usize, velocity: InitialVelocity },
+    Point {
+        at: Point2,
+        count: usize,
+        velocity: InitialVelocity,
+    },
     /// One particle per row of a CSV file (read and validated at load); `path` resolved
     /// relative to the scene file's directory.
-    Csv { path: PathBuf, rows: Vec<CsvParticle> },
+    Csv {
+        path: PathBuf,
+        rows: Vec<CsvParticle>,
+    },
 }
 
 impl Injector {
@@ -305,8 +334,10 @@ impl Scene {
 
 /// Read and validate a scene file.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| SceneError::Read { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse(&text, path)
 }
 

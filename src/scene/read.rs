@@ -14,12 +14,20 @@ pub(crate) type Res<T> = Result<T, SceneError>;
 type SV<'i> = Spanned<DeValue<'i>>;
 
 fn join_key(prefix: &str, key: &str) -> String {
-    if prefix.is_empty() { key.to_string() } else { format!("{prefix}.{key}") }
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
 }
 
 /// Backticked, comma-separated list.
 pub(crate) fn list(names: &[&str]) -> String {
-    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A table of the scene file, with its dotted key and span.
@@ -33,7 +41,12 @@ pub(crate) struct Tbl<'a, 'i> {
 
 impl<'a, 'i> Tbl<'a, 'i> {
     pub fn root(ctx: Ctx<'a>, map: &'a DeTable<'i>) -> Self {
-        Self { ctx, key: String::new(), span: 0..0, map }
+        Self {
+            ctx,
+            key: String::new(),
+            span: 0..0,
+            map,
+        }
     }
 
     pub fn key(&self) -> &str {
@@ -48,7 +61,11 @@ impl<'a, 'i> Tbl<'a, 'i> {
         for k in keys {
             if !allowed.contains(&k.get_ref().as_ref()) {
                 let key = join_key(&self.key, k.get_ref());
-                let what = if what.is_empty() { String::new() } else { format!(" {what}") };
+                let what = if what.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {what}")
+                };
                 return Err(self.ctx.invalid(
                     &k.span(),
                     &key,
@@ -66,8 +83,14 @@ impl<'a, 'i> Tbl<'a, 'i> {
 
     /// An empty table standing for `f = true` ("on, every key at its default").
     pub fn empty_like(f: &Field<'a, 'i>) -> Self {
-        static EMPTY: std::sync::LazyLock<DeTable<'static>> = std::sync::LazyLock::new(DeTable::new);
-        Self { ctx: f.ctx, key: f.key.clone(), span: f.span(), map: &EMPTY }
+        static EMPTY: std::sync::LazyLock<DeTable<'static>> =
+            std::sync::LazyLock::new(DeTable::new);
+        Self {
+            ctx: f.ctx,
+            key: f.key.clone(),
+            span: f.span(),
+            map: &EMPTY,
+        }
     }
 
     pub fn has(&self, k: &str) -> bool {
@@ -101,7 +124,11 @@ impl<'a, 'i> Tbl<'a, 'i> {
 
     /// An error about the table as a whole (at its header).
     pub fn err(&self, message: impl Into<String>) -> SceneError {
-        let key = if self.key.is_empty() { "(top level)" } else { self.key.as_str() };
+        let key = if self.key.is_empty() {
+            "(top level)"
+        } else {
+            self.key.as_str()
+        };
         self.ctx.invalid(&self.span, key, message)
     }
 }
@@ -118,7 +145,11 @@ impl<'a, 'i> Field<'a, 'i> {
     pub fn span(&self) -> Range<usize> {
         let s = self.v.span();
         // Values built from dotted keys or headers can have an empty span; use the key's.
-        if s.is_empty() { self.key_span.clone() } else { s }
+        if s.is_empty() {
+            self.key_span.clone()
+        } else {
+            s
+        }
     }
 
     pub fn err(&self, message: impl Into<String>) -> SceneError {
@@ -130,7 +161,11 @@ impl<'a, 'i> Field<'a, 'i> {
         match self.v.get_ref() {
             DeValue::Table(_) => "got a table".to_string(),
             DeValue::Array(a) if a.len() > 6 => format!("got an array of {} values", a.len()),
-            other => format!("got {} `{}`", other.type_str(), self.ctx.snippet(&self.span())),
+            other => format!(
+                "got {} `{}`",
+                other.type_str(),
+                self.ctx.snippet(&self.span())
+            ),
         }
     }
 
@@ -155,12 +190,20 @@ impl<'a, 'i> Field<'a, 'i> {
     fn raw_number(&self, unit: &str) -> Res<f64> {
         match self.value() {
             DeValue::Float(f) => f.as_str().parse::<f64>().map_err(|_| {
-                self.err(format!("must be a finite number{}, {}", unit_sfx(unit), self.got()))
+                self.err(format!(
+                    "must be a finite number{}, {}",
+                    unit_sfx(unit),
+                    self.got()
+                ))
             }),
             DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
                 .map(|n| n as f64)
                 .map_err(|_| self.err(format!("integer out of range, {}", self.got()))),
-            _ => Err(self.err(format!("must be a number{}, {}", unit_sfx(unit), self.got()))),
+            _ => Err(self.err(format!(
+                "must be a number{}, {}",
+                unit_sfx(unit),
+                self.got()
+            ))),
         }
     }
 
@@ -183,7 +226,11 @@ impl<'a, 'i> Field<'a, 'i> {
         if x > 0.0 {
             Ok(x)
         } else {
-            Err(self.err(format!("must be a positive finite number{}, {}", unit_sfx(unit), self.got())))
+            Err(self.err(format!(
+                "must be a positive finite number{}, {}",
+                unit_sfx(unit),
+                self.got()
+            )))
         }
     }
 
@@ -269,7 +316,10 @@ impl<'a, 'i> Field<'a, 'i> {
             }
         };
         allowed.iter().copied().find(|a| *a == s).ok_or_else(|| {
-            self.err(format!("unknown {what} \"{s}\"; allowed: {}", list(allowed)))
+            self.err(format!(
+                "unknown {what} \"{s}\"; allowed: {}",
+                list(allowed)
+            ))
         })
     }
 
@@ -299,7 +349,11 @@ impl<'a, 'i> Field<'a, 'i> {
     /// An array of tables (e.g. `[[bodies]]`).
     pub fn tables(&self) -> Res<Vec<Tbl<'a, 'i>>> {
         let items = self.array().map_err(|_| {
-            self.err(format!("must be an array of tables (`[[{}]]`), {}", self.key, self.got()))
+            self.err(format!(
+                "must be an array of tables (`[[{}]]`), {}",
+                self.key,
+                self.got()
+            ))
         })?;
         let mut out = Vec::with_capacity(items.len());
         for it in items {
@@ -312,7 +366,12 @@ impl<'a, 'i> Field<'a, 'i> {
         match self.value() {
             DeValue::Table(map) => {
                 // The table's span (its header or inline braces); fall back to the key.
-                Ok(Tbl { ctx: self.ctx, key: self.key.clone(), span: self.span(), map })
+                Ok(Tbl {
+                    ctx: self.ctx,
+                    key: self.key.clone(),
+                    span: self.span(),
+                    map,
+                })
             }
             _ => Err(self.err(format!("must be a table, {}", self.got()))),
         }
@@ -320,7 +379,13 @@ impl<'a, 'i> Field<'a, 'i> {
 
     /// `[x, y]`: two finite numbers.
     pub fn vec2(&self, unit: &str) -> Res<Vec2> {
-        let bad = || self.err(format!("must be an array of two finite numbers [x, y]{}, {}", unit_sfx(unit), self.got()));
+        let bad = || {
+            self.err(format!(
+                "must be an array of two finite numbers [x, y]{}, {}",
+                unit_sfx(unit),
+                self.got()
+            ))
+        };
         let items = self.array().map_err(|_| bad())?;
         if items.len() != 2 {
             return Err(bad());
@@ -335,22 +400,40 @@ impl<'a, 'i> Field<'a, 'i> {
     /// `[[x, y], …]`.
     pub fn points(&self, unit: &str) -> Res<Vec<Point2>> {
         let items = self.array().map_err(|_| {
-            self.err(format!("must be an array of points [[x, y], ...]{}, {}", unit_sfx(unit), self.got()))
+            self.err(format!(
+                "must be an array of points [[x, y], ...]{}, {}",
+                unit_sfx(unit),
+                self.got()
+            ))
         })?;
         items.iter().map(|f| f.point(unit)).collect()
     }
 
     /// `[c0, c1, c2, c3]`: four finite numbers.
     pub fn poly4(&self) -> Res<[f64; 4]> {
-        let bad = || self.err(format!("must be an array of four finite coefficients [c0, c1, c2, c3], {}", self.got()));
+        let bad = || {
+            self.err(format!(
+                "must be an array of four finite coefficients [c0, c1, c2, c3], {}",
+                self.got()
+            ))
+        };
         let items = self.array().map_err(|_| bad())?;
         if items.len() != 4 {
             return Err(bad());
         }
-        Ok([items[0].number("")?, items[1].number("")?, items[2].number("")?, items[3].number("")?])
+        Ok([
+            items[0].number("")?,
+            items[1].number("")?,
+            items[2].number("")?,
+            items[3].number("")?,
+        ])
     }
 }
 
 fn unit_sfx(unit: &str) -> String {
-    if unit.is_empty() { String::new() } else { format!(" ({unit})") }
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    }
 }

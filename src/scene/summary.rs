@@ -36,11 +36,20 @@ fn model_name(m: &ImpactModel) -> String {
     match m {
         ImpactModel::Tsirkunov => "tsirkunov".into(),
         ImpactModel::TsirkunovSimplified => "tsirkunov-simplified".into(),
-        ImpactModel::Classical { restitution } => format!("classical (restitution {})", G(*restitution)),
+        ImpactModel::Classical { restitution } => {
+            format!("classical (restitution {})", G(*restitution))
+        }
         ImpactModel::RestitutionNoSpin => "restitution-no-spin".into(),
         ImpactModel::MomentumSpin => "momentum-spin".into(),
-        ImpactModel::HardSphere { restitution, friction } => {
-            format!("hard-sphere (restitution {}, friction {})", G(*restitution), G(*friction))
+        ImpactModel::HardSphere {
+            restitution,
+            friction,
+        } => {
+            format!(
+                "hard-sphere (restitution {}, friction {})",
+                G(*restitution),
+                G(*friction)
+            )
         }
     }
 }
@@ -52,7 +61,9 @@ fn material_text(m: &Material) -> String {
         NormalRestitution::PolynomialInBeta(c) => format!("polynomial in β {}", poly(&c)),
     };
     let t = match m.tangential {
-        TangentialRestitution::PolynomialInGrazing(c) => format!("polynomial in (π/2 − β)² {}", poly(&c)),
+        TangentialRestitution::PolynomialInGrazing(c) => {
+            format!("polynomial in (π/2 − β)² {}", poly(&c))
+        }
         TangentialRestitution::Constant(c) => G(c).to_string(),
         TangentialRestitution::PolynomialInBeta(c) => format!("polynomial in β {}", poly(&c)),
     };
@@ -62,7 +73,9 @@ fn material_text(m: &Material) -> String {
 fn shape_text(s: &Shape) -> String {
     match s {
         Shape::Circle { radius } => format!("circle, radius {} m", G(*radius)),
-        Shape::Rectangle { width, height } => format!("rectangle {} m × {} m", G(*width), G(*height)),
+        Shape::Rectangle { width, height } => {
+            format!("rectangle {} m × {} m", G(*width), G(*height))
+        }
         Shape::ConvexPolygon { vertices } => format!("convex polygon, {} vertices", vertices.len()),
         Shape::Polygon { vertices } => format!("polygon, {} vertices", vertices.len()),
         Shape::Polyline { vertices } => format!(
@@ -79,7 +92,13 @@ fn velocity_text(v: &InitialVelocity) -> String {
         InitialVelocity::Gas => "the gas velocity at the injection point".into(),
         InitialVelocity::Fixed(v) => format!("{} m/s", v2(v)),
         InitialVelocity::Uniform { min, max } => {
-            format!("uniform, vx in [{}, {}], vy in [{}, {}] m/s", G(min.x), G(max.x), G(min.y), G(max.y))
+            format!(
+                "uniform, vx in [{}, {}], vy in [{}, {}] m/s",
+                G(min.x),
+                G(max.x),
+                G(min.y),
+                G(max.y)
+            )
         }
     }
 }
@@ -89,15 +108,25 @@ pub(super) fn summary(s: &Scene) -> String {
     let w = &mut o;
     let _ = writeln!(w, "scene \"{}\" ({})", s.name, s.source.path.display());
     let _ = match &s.carrier {
-        CarrierSpec::Uniform { velocity } => writeln!(w, "carrier:    uniform, velocity {} m/s", v2(velocity)),
-        CarrierSpec::PotentialCylinder { centre, radius, free_stream } => writeln!(
+        CarrierSpec::Uniform { velocity } => {
+            writeln!(w, "carrier:    uniform, velocity {} m/s", v2(velocity))
+        }
+        CarrierSpec::PotentialCylinder {
+            centre,
+            radius,
+            free_stream,
+        } => writeln!(
             w,
             "carrier:    potential flow past a cylinder: centre {} m, radius {} m, free stream {} m/s",
             pt(centre),
             G(*radius),
             v2(free_stream)
         ),
-        CarrierSpec::Stagnation { origin, normal, strain_rate } => writeln!(
+        CarrierSpec::Stagnation {
+            origin,
+            normal,
+            strain_rate,
+        } => writeln!(
             w,
             "carrier:    stagnation-point flow: origin {} m, wall normal {}, strain rate {} 1/s",
             pt(origin),
@@ -114,7 +143,12 @@ pub(super) fn summary(s: &Scene) -> String {
             }
         ),
     };
-    let _ = writeln!(w, "gas:        density {} kg/m³, viscosity {} Pa s", G(s.gas.density), G(s.gas.viscosity));
+    let _ = writeln!(
+        w,
+        "gas:        density {} kg/m³, viscosity {} Pa s",
+        G(s.gas.density),
+        G(s.gas.viscosity)
+    );
     let _ = writeln!(
         w,
         "domain:     x in [{}, {}] m, y in [{}, {}] m",
@@ -141,8 +175,19 @@ pub(super) fn summary(s: &Scene) -> String {
     let d = match p.diameter {
         DiameterSpec::Fixed(d) => format!("{} m", G(d)),
         DiameterSpec::Uniform { min, max } => format!("uniform in [{}, {}] m", G(min), G(max)),
-        DiameterSpec::LogNormal { median, sigma_g, min, max } => {
-            format!("log-normal, median {} m, σ_g {}, truncated to [{}, {}] m", G(median), G(sigma_g), G(min), G(max))
+        DiameterSpec::LogNormal {
+            median,
+            sigma_g,
+            min,
+            max,
+        } => {
+            format!(
+                "log-normal, median {} m, σ_g {}, truncated to [{}, {}] m",
+                G(median),
+                G(sigma_g),
+                G(min),
+                G(max)
+            )
         }
     };
     let _ = writeln!(
@@ -155,19 +200,41 @@ pub(super) fn summary(s: &Scene) -> String {
             ContactRadius::Point => "point (centre touches)",
         }
     );
-    if let CarrierSpec::PotentialCylinder { radius, free_stream, .. } = &s.carrier {
+    if let CarrierSpec::PotentialCylinder {
+        radius,
+        free_stream,
+        ..
+    } = &s.carrier
+    {
         let (lo, hi) = p.diameter.bounds();
-        let stk = |d: f64| p.density * d * d / (18.0 * s.gas.viscosity) * free_stream.norm() / radius;
+        let stk =
+            |d: f64| p.density * d * d / (18.0 * s.gas.viscosity) * free_stream.norm() / radius;
         if lo == hi {
             let _ = writeln!(w, "            Stokes number τ_p U/R = {:.4}", stk(lo));
         } else {
-            let _ = writeln!(w, "            Stokes number τ_p U/R from {:.4} to {:.4}", stk(lo), stk(hi));
+            let _ = writeln!(
+                w,
+                "            Stokes number τ_p U/R from {:.4} to {:.4}",
+                stk(lo),
+                stk(hi)
+            );
         }
     }
-    let _ = writeln!(w, "injectors:  {}, {} particles in total", s.injectors.len(), s.particle_count());
+    let _ = writeln!(
+        w,
+        "injectors:  {}, {} particles in total",
+        s.injectors.len(),
+        s.particle_count()
+    );
     for (i, inj) in s.injectors.iter().enumerate() {
         let _ = match inj {
-            Injector::Line { start, end, count, spacing, velocity } => writeln!(
+            Injector::Line {
+                start,
+                end,
+                count,
+                spacing,
+                velocity,
+            } => writeln!(
                 w,
                 "  [{i}] line {} to {} m: {count} particles, {} spacing, velocity {}",
                 pt(start),
@@ -178,7 +245,11 @@ pub(super) fn summary(s: &Scene) -> String {
                 },
                 velocity_text(velocity)
             ),
-            Injector::Point { at, count, velocity } => writeln!(
+            Injector::Point {
+                at,
+                count,
+                velocity,
+            } => writeln!(
                 w,
                 "  [{i}] point {} m: {count} particles, velocity {}",
                 pt(at),
@@ -187,7 +258,9 @@ pub(super) fn summary(s: &Scene) -> String {
             Injector::Csv { path, rows } => {
                 let (lo, hi) = rows
                     .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.diameter), b.max(r.diameter)));
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
+                        (a.min(r.diameter), b.max(r.diameter))
+                    });
                 writeln!(
                     w,
                     "  [{i}] CSV {}: {} particles, diameters {} to {} m",
@@ -217,21 +290,32 @@ pub(super) fn summary(s: &Scene) -> String {
             TorqueLaw::Stokes => "stokes",
             TorqueLaw::Dennis => "dennis",
         },
-        e.gravity.map_or_else(|| "off".to_string(), |g| format!("{} m/s²", v2(&g))),
+        e.gravity
+            .map_or_else(|| "off".to_string(), |g| format!("{} m/s²", v2(&g))),
         if e.saffman { "on" } else { "off" }
     );
     let _ = match s.integrator {
         IntegratorKind::Euler { step } => writeln!(w, "integrator: euler, step {} s", G(step)),
         IntegratorKind::Rk4 { step } => writeln!(w, "integrator: rk4, step {} s", G(step)),
-        IntegratorKind::Exponential { step } => writeln!(w, "integrator: exponential (ETD2), step {} s", G(step)),
-        IntegratorKind::Dopri5 { rtol, atol, max_step } => writeln!(
+        IntegratorKind::Exponential { step } => {
+            writeln!(w, "integrator: exponential (ETD2), step {} s", G(step))
+        }
+        IntegratorKind::Dopri5 {
+            rtol,
+            atol,
+            max_step,
+        } => writeln!(
             w,
             "integrator: dopri5, rtol {}, atol position {} m, velocity {} m/s, spin {} rad/s, max step {}",
             G(rtol),
             G(atol[0]),
             G(atol[2]),
             G(atol[4]),
-            if max_step.is_finite() { format!("{} s", G(max_step)) } else { "unlimited".to_string() }
+            if max_step.is_finite() {
+                format!("{} s", G(max_step))
+            } else {
+                "unlimited".to_string()
+            }
         ),
     };
     let l = &s.limits;
