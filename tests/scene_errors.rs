@@ -800,12 +800,24 @@ fn dopri5_tolerances_map_onto_the_state_vector() {
 #[test]
 fn ricochet_check_prints_the_scene_or_fails_with_the_error() {
     let ok = std::process::Command::new(env!("CARGO_BIN_EXE_ricochet"))
-        .args(["check", configs_dir().join("cylinder.toml").to_str().unwrap()])
+        .args([
+            "check",
+            configs_dir().join("cylinder.toml").to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(ok.status.success());
     let out = String::from_utf8_lossy(&ok.stdout);
-    contains_all(&out, &["scene \"cylinder\"", "2000 particles", "schiller-naumann", "gravity off", "dopri5"]);
+    contains_all(
+        &out,
+        &[
+            "scene \"cylinder\"",
+            "2000 particles",
+            "schiller-naumann",
+            "gravity off",
+            "dopri5",
+        ],
+    );
 
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.toml");
@@ -816,5 +828,51 @@ fn ricochet_check_prints_the_scene_or_fails_with_the_error() {
         .unwrap();
     assert!(!fail.status.success());
     let err = String::from_utf8_lossy(&fail.stderr);
-    contains_all(&err, &[&bad.display().to_string(), "particles.diameter", "positive"]);
+    contains_all(
+        &err,
+        &[&bad.display().to_string(), "particles.diameter", "positive"],
+    );
+}
+
+#[test]
+fn the_minimal_example_of_the_schema_reference_is_valid() {
+    let readme = std::fs::read_to_string(configs_dir().join("README.md")).unwrap();
+    let start = readme.find("## Minimal example").unwrap();
+    let block = &readme[start..];
+    let open = block.find("```toml\n").unwrap() + "```toml\n".len();
+    let close = open + block[open..].find("```").unwrap();
+    let s = scene::parse(&block[open..close], Path::new("configs/README.md"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.particle_count(), 100);
+    assert_eq!(s.effects.lift, LiftLaw::None);
+    assert!(
+        matches!(s.integrator, IntegratorKind::Dopri5 { rtol, max_step, .. } if rtol == 1e-6 && max_step.is_infinite())
+    );
+}
+
+#[test]
+fn diameter_distribution_as_a_sub_table() {
+    let text = with(
+        "diameter = 1e-4",
+        "initial_spin = 10.0\n\n[particles.diameter]\ndistribution = \"log-normal\"\nmedian = 1e-4\nsigma_g = 1.5\nmin = 5e-5\nmax = 2e-4",
+    );
+    let s = scene::parse(&text, Path::new(PATH)).unwrap();
+    assert_eq!(
+        s.particles.diameter,
+        DiameterSpec::LogNormal {
+            median: 1e-4,
+            sigma_g: 1.5,
+            min: 5e-5,
+            max: 2e-4
+        }
+    );
+    assert_eq!(s.particles.initial_spin, 10.0);
+    let bad = text.replace("sigma_g = 1.5", "sigma_g = 0.5");
+    let msg = assert_at(
+        &err_of(&bad),
+        &bad,
+        "sigma_g = |0.5",
+        "particles.diameter.sigma_g",
+    );
+    contains_all(&msg, &["> 1"]);
 }

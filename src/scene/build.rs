@@ -64,10 +64,15 @@ const MODELS: &[&str] = &[
 pub(super) fn build(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let ctx = Ctx { path, text };
     let doc = DeTable::parse(text).map_err(|e| {
-        let offset = e.span().map_or(0, |s| s.start);
+        let span = e.span().unwrap_or(0..0);
+        let near = ctx.snippet(&span);
+        let mut message = e.message().trim().to_string();
+        if !near.is_empty() {
+            message.push_str(&format!(" (at `{near}`)"));
+        }
         SceneError::Syntax {
-            at: Location::of_offset(path, text, offset),
-            message: e.message().trim().to_string(),
+            at: Location::of_offset(path, text, span.start),
+            message,
         }
     })?;
     let root = Tbl::root(ctx, doc.get_ref());
@@ -308,10 +313,12 @@ fn user_materials(t: &Tbl) -> Res<BTreeMap<String, Material>> {
             NormalRestitution::PolynomialInBeta(p.poly4()?)
         } else if let Some(a) = m.get("a_n") {
             if a.is_str() {
-                a.choice(
-                    &["electrocorundum"],
-                    "normal restitution law (or give a constant in [0, 1])",
-                )?;
+                if a.string()? != "electrocorundum" {
+                    return Err(a.err(format!(
+                        "must be \"electrocorundum\" or a constant in [0, 1] (or use `a_n_beta_poly`); {}",
+                        a.got()
+                    )));
+                }
                 NormalRestitution::Electrocorundum
             } else {
                 NormalRestitution::Constant(coefficient(&a)?)
@@ -587,11 +594,7 @@ fn diameter_distribution(t: &Tbl) -> Res<DiameterSpec> {
 }
 
 fn initial_velocity(f: &Field) -> Res<InitialVelocity> {
-    if f.is_str() {
-        f.choice(
-            &["gas"],
-            "initial velocity (or give [vx, vy] or a table with `min` and `max`)",
-        )?;
+    if f.is_str() && f.string()? == "gas" {
         return Ok(InitialVelocity::Gas);
     }
     if f.is_table() {
