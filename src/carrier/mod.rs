@@ -23,3 +23,38 @@ pub trait CarrierField: Send + Sync {
     /// Vorticity ζ = ∂u_y/∂x − ∂u_x/∂y at `p` (1/s). Called only by effects that need it.
     fn vorticity(&self, p: &Point2) -> f64;
 }
+
+mod potential_cylinder;
+mod stagnation;
+mod uniform;
+
+pub use potential_cylinder::PotentialCylinder;
+pub use stagnation::Stagnation;
+pub use uniform::Uniform;
+
+#[cfg(test)]
+pub(crate) mod testing {
+    //! Finite-difference checks shared by the field tests.
+    use super::CarrierField;
+    use crate::state::{Point2, Vec2};
+
+    /// Central differences of the velocity: (∂u_x/∂x, ∂u_x/∂y, ∂u_y/∂x, ∂u_y/∂y).
+    pub fn gradient(field: &dyn CarrierField, p: Point2, h: f64) -> [f64; 4] {
+        let u = |q: Point2| -> Vec2 { field.sample(&q).velocity };
+        let dx = Vec2::new(h, 0.0);
+        let dy = Vec2::new(0.0, h);
+        let ddx = (u(p + dx) - u(p - dx)) / (2.0 * h);
+        let ddy = (u(p + dy) - u(p - dy)) / (2.0 * h);
+        [ddx.x, ddy.x, ddx.y, ddy.y]
+    }
+    /// Divergence ∂u_x/∂x + ∂u_y/∂y by central differences.
+    pub fn divergence(field: &dyn CarrierField, p: Point2, h: f64) -> f64 {
+        let g = gradient(field, p, h);
+        g[0] + g[3]
+    }
+    /// Vorticity ∂u_y/∂x − ∂u_x/∂y by central differences.
+    pub fn curl(field: &dyn CarrierField, p: Point2, h: f64) -> f64 {
+        let g = gradient(field, p, h);
+        g[2] - g[1]
+    }
+}
