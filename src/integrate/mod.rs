@@ -1,7 +1,38 @@
 //! Time integrators: one interface — advance a state by a step, report the error estimate,
 //! interpolate inside the step (dense output).
+//!
+//! All four methods treat the particle state `y = (x, y, v_x, v_y, ω)` and take from the
+//! [`Rhs`] the linear relaxation rates `λ_v` (slip) and `λ_ω` (spin), frozen at the start of each
+//! step:
+//!
+//! - **Euler, RK4, Dormand–Prince 5(4)** are explicit in position and velocity. The spin, the
+//!   stiffest equation (τ_ω = 0.3 τ_p), is advanced with an integrating factor (Lawson 1967,
+//!   "generalized Runge–Kutta"): the method integrates `ω̃(t) = e^{λ_ω (t − t0)} ω(t)`, so a pure
+//!   relaxation `dω/dt = −λ_ω ω` is integrated exactly and the spin no longer limits the step.
+//!   The slip is explicit: a fixed step with `λ_v h` above the method's stability limit
+//!   (2 for Euler, 2.785 for RK4) is refused with [`IntegrationError::TooStiff`] (use
+//!   `Exponential`); Dormand–Prince's error control shrinks the step instead.
+//! - **Exponential** (ETD2RK, Cox & Matthews 2002) takes the exact flow of the linear part
+//!   `dx/dt = v, dv/dt = −λ_v v, dω/dt = −λ_ω ω` and a linear-in-time approximation of the rest:
+//!   exact for Stokes drag in uniform flow (velocity and position) and stable for any `λ h`.
+//!
+//! Dense output: Dormand–Prince's native 4th-order continuous extension (position, velocity);
+//! cubic Hermite from `(y0, f0, y1, f1)` for Euler and RK4 (`f1` is kept as the next step's
+//! `f0`); the exponential integrator's own continuous form (no overshoot inside stiff steps).
+//! For the explicit methods the spin's dense output is the Hermite interpolant of the Lawson
+//! variable ω̃ (exact for pure relaxation) when `λ_ω h ≤ 1`, and for stiffer steps the exponential
+//! blend `ω(θ) = e^{−zθ} ω0 + (ω1 − e^{−z} ω0)(1 − e^{−zθ})/(1 − e^{−z})`, `z = λ_ω h`
+//! (exact for relaxation to a constant value, monotone).
+
+mod dense;
+mod dopri5;
+mod exponential;
+mod explicit;
+pub mod phi;
 
 use crate::state::StateVec;
+
+pub use dense::Step;
 
 /// Which integrator, with its step or tolerances.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,4 +47,279 @@ pub enum IntegratorKind {
     /// Exponential integrator (ETD2): exact for linear drag in uniform flow, stable for any
     /// step/τ ratio. Fixed step (s).
     Exponential { step: f64 },
+}
+
+/// The right-hand side of `dy/dt = f(t, y)`.
+pub trait Rhs {
+    /// dy/dt at (t, y); y = (x, y, v_x, v_y, ω).
+    fn eval(&self, t: f64, y: &StateVec) -> StateVec;
+    /// Linear relaxation rates (1/s, ≥ 0) at (t, y): λ_v such that dv/dt ≈ −λ_v (v − u) + …, and
+    /// λ_ω for the spin; frozen over a step by stiff-aware schemes.
+    fn relaxation_rates(&self, t: f64, y: &StateVec) -> (f64, f64);
+    /// Both at once (one field sample where the implementation can share the work).
+    fn eval_with_rates(&self, t: f64, y: &StateVec) -> (StateVec, (f64, f64)) {
+        (self.eval(t, y), self.relaxation_rates(t, y))
+    }
+}
+
+/// Work counters of an [`Integrator`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Accepted steps.
+    pub accepted: u64,
+    /// Rejected (retried) steps.
+    pub rejected: u64,
+}
+
+/// Why a step could not be taken. Times in s.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum IntegrationError {
+    /// `t_end` is not after `t` (or either is not finite).
+    #[error("cannot integrate from t = {t} s to t_end = {t_end} s: the end must be finite and after the start")]
+    EmptyInterval { t: f64, t_end: f64 },
+    /// An integrator parameter is out of range.
+    #[error("invalid integrator parameter: {what}")]
+    InvalidParameter { what: &'static str },
+    /// The state or its derivative is not finite.
+    #[error("the particle state became non-finite at t = {t} s (step {h} s); the equations blew up")]
+    NonFinite { t: f64, h: f64 },
+    /// A fixed explicit step is beyond the method's stability limit for the slip relaxation.
+    #[error(
+        "{method} step {h} s is unstable for this particle: λ_v·h = {lambda_h:.3} exceeds {limit} \
+         (τ_p ≈ {tau:.3e} s); use a step below {max_step:.3e} s or the `exponential` integrator"
+    )]
+    TooStiff { method: &'static str, h: f64, lambda_h: f64, limit: f64, tau: f64, max_step: f64 },
+    /// The adaptive step fell below what the floating-point time can resolve.
+    #[error("step size underflow at t = {t} s (h = {h} s): the tolerances cannot be met")]
+    StepSizeUnderflow { t: f64, h: f64 },
+    /// Too many consecutive rejected steps.
+    #[error("{count} consecutive rejected steps at t = {t} s (last h = {h} s)")]
+    TooManyRejections { t: f64, h: f64, count: u32 },
+}
+
+/// The derivative and rates at the end of the last step, kept for the next (FSAL).
+#[derive(Clone, Copy, Debug)]
+struct Cached {
+    t: f64,
+    y: StateVec,
+    f: StateVec,
+    rates: (f64, f64),
+}
+
+/// A time integrator with its step-size memory, FSAL cache and counters.
+#[derive(Clone, Debug)]
+pub struct Integrator {
+    kind: IntegratorKind,
+    cache: Option<Cached>,
+    /// Dopri5: suggested next step (0 = unknown).
+    h_next: f64,
+    /// Dopri5: previous accepted error norm (PI control).
+    err_old: f64,
+    stats: Stats,
+}
+
+pub(crate) fn all_finite(y: &StateVec) -> bool {
+    y.iter().all(|c| c.is_finite())
+}
+
+impl Integrator {
+    /// A fresh integrator.
+    pub fn new(kind: IntegratorKind) -> Self {
+        Self { kind, cache: None, h_next: 0.0, err_old: 1e-4, stats: Stats::default() }
+    }
+
+    /// The method and its parameters.
+    pub fn kind(&self) -> IntegratorKind {
+        self.kind
+    }
+
+    /// Forget history (the FSAL derivative and the step-size memory) after the state jumped
+    /// (an impact). Counters are kept.
+    pub fn restart(&mut self) {
+        self.cache = None;
+        self.h_next = 0.0;
+        self.err_old = 1e-4;
+    }
+
+    /// Work counters.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// One accepted step from (t, y), never past t_end; retries rejected steps internally.
+    pub fn advance<R: Rhs>(&mut self, rhs: &R, t: f64, y: &StateVec, t_end: f64) -> Result<Step, IntegrationError> {
+        if !(t.is_finite() && t_end.is_finite() && t_end > t) {
+            return Err(IntegrationError::EmptyInterval { t, t_end });
+        }
+        self.validate()?;
+        if !all_finite(y) {
+            return Err(IntegrationError::NonFinite { t, h: 0.0 });
+        }
+        let (f0, rates) = self.start(rhs, t, y);
+        if !all_finite(&f0) || !rates.0.is_finite() || !rates.1.is_finite() {
+            return Err(IntegrationError::NonFinite { t, h: 0.0 });
+        }
+        let rates = (rates.0.max(0.0), rates.1.max(0.0));
+        let step = match self.kind {
+            IntegratorKind::Euler { step } => {
+                let (h, t1) = fixed_step(t, t_end, step);
+                explicit::check_stiffness("euler", rates.0, h, explicit::EULER_LIMIT)?;
+                self.fixed_explicit(rhs, explicit::euler_step, t, y, f0, rates, h, t1)?
+            }
+            IntegratorKind::Rk4 { step } => {
+                let (h, t1) = fixed_step(t, t_end, step);
+                explicit::check_stiffness("rk4", rates.0, h, explicit::RK4_LIMIT)?;
+                self.fixed_explicit(rhs, explicit::rk4_step, t, y, f0, rates, h, t1)?
+            }
+            IntegratorKind::Exponential { step } => {
+                let (h, t1) = fixed_step(t, t_end, step);
+                let (s, evals) = exponential::etd2_step(rhs, t, y, &f0, rates, h, t1);
+                self.stats.rhs_evals += evals;
+                if !all_finite(&s.y1) {
+                    return Err(IntegrationError::NonFinite { t, h });
+                }
+                self.stats.accepted += 1;
+                s
+            }
+            IntegratorKind::Dopri5 { rtol, atol, max_step } => {
+                self.dopri5(rhs, t, y, f0, rates, t_end, rtol, &atol, max_step)?
+            }
+        };
+        Ok(step)
+    }
+
+    fn validate(&self) -> Result<(), IntegrationError> {
+        let ok_step = |s: f64| s.is_finite() && s > 0.0;
+        match self.kind {
+            IntegratorKind::Euler { step } | IntegratorKind::Rk4 { step } | IntegratorKind::Exponential { step } => {
+                if !ok_step(step) {
+                    return Err(IntegrationError::InvalidParameter { what: "the step must be finite and > 0" });
+                }
+            }
+            IntegratorKind::Dopri5 { rtol, atol, max_step } => {
+                if !(rtol.is_finite() && rtol > 0.0) {
+                    return Err(IntegrationError::InvalidParameter { what: "rtol must be finite and > 0" });
+                }
+                if !atol.iter().all(|a| a.is_finite() && *a >= 0.0) {
+                    return Err(IntegrationError::InvalidParameter { what: "atol must be finite and ≥ 0" });
+                }
+                if !ok_step(max_step) {
+                    return Err(IntegrationError::InvalidParameter { what: "max_step must be finite and > 0" });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// f and rates at (t, y): from the FSAL cache if it holds exactly this point.
+    fn start<R: Rhs>(&mut self, rhs: &R, t: f64, y: &StateVec) -> (StateVec, (f64, f64)) {
+        if let Some(c) = self.cache
+            && c.t == t
+            && c.y == *y
+        {
+            return (c.f, c.rates);
+        }
+        self.stats.rhs_evals += 1;
+        rhs.eval_with_rates(t, y)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn fixed_explicit<R: Rhs>(
+        &mut self,
+        rhs: &R,
+        method: fn(&R, f64, &StateVec, &StateVec, f64, f64) -> (StateVec, u64),
+        t: f64,
+        y: &StateVec,
+        f0: StateVec,
+        rates: (f64, f64),
+        h: f64,
+        t1: f64,
+    ) -> Result<Step, IntegrationError> {
+        let (y1, evals) = method(rhs, t, y, &f0, rates.1, h);
+        self.stats.rhs_evals += evals;
+        if !all_finite(&y1) {
+            return Err(IntegrationError::NonFinite { t, h });
+        }
+        let (f1, rates1) = rhs.eval_with_rates(t1, &y1);
+        self.stats.rhs_evals += 1;
+        if !all_finite(&f1) {
+            return Err(IntegrationError::NonFinite { t: t1, h });
+        }
+        self.cache = Some(Cached { t: t1, y: y1, f: f1, rates: rates1 });
+        self.stats.accepted += 1;
+        Ok(Step::hermite(t, t1, *y, y1, f0, f1, rates.1))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn dopri5<R: Rhs>(
+        &mut self,
+        rhs: &R,
+        t: f64,
+        y: &StateVec,
+        f0: StateVec,
+        rates: (f64, f64),
+        t_end: f64,
+        rtol: f64,
+        atol: &StateVec,
+        max_step: f64,
+    ) -> Result<Step, IntegrationError> {
+        let mut h = if self.h_next > 0.0 {
+            self.h_next
+        } else {
+            let (h0, evals) = dopri5::initial_step(rhs, t, y, &f0, t_end - t, rtol, atol, max_step);
+            self.stats.rhs_evals += evals;
+            h0
+        };
+        h = h.min(max_step);
+        let mut rejections = 0u32;
+        loop {
+            let remaining = t_end - t;
+            let planned = h;
+            let truncated = 1.01 * h >= remaining;
+            let t1 = if truncated {
+                h = remaining;
+                t_end
+            } else {
+                t + h
+            };
+            if !(h > 0.0) || t1 <= t {
+                return Err(IntegrationError::StepSizeUnderflow { t, h });
+            }
+            let trial = dopri5::step(rhs, t, y, &f0, rates.1, h, t1, rtol, atol);
+            self.stats.rhs_evals += trial.evals;
+            let err = trial.err;
+            if err <= 1.0 {
+                let mut h_new = dopri5::next_step_accepted(h, err, self.err_old);
+                if rejections > 0 {
+                    h_new = h_new.min(h);
+                }
+                if truncated {
+                    h_new = h_new.max(planned.min(max_step));
+                }
+                self.h_next = h_new.min(max_step);
+                self.err_old = err.max(1e-4);
+                self.stats.accepted += 1;
+                self.cache = Some(Cached { t: t1, y: trial.step.y1, f: trial.f1, rates: trial.rates1 });
+                return Ok(trial.step);
+            }
+            self.stats.rejected += 1;
+            rejections += 1;
+            if rejections >= 100 {
+                return Err(IntegrationError::TooManyRejections { t, h, count: rejections });
+            }
+            h = dopri5::next_step_rejected(h, err);
+            if h < 16.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) || !h.is_finite() {
+                return Err(IntegrationError::StepSizeUnderflow { t, h });
+            }
+        }
+    }
+}
+
+/// The fixed step actually taken from t towards t_end, and its end time (exactly t_end when the
+/// step reaches it).
+fn fixed_step(t: f64, t_end: f64, step: f64) -> (f64, f64) {
+    let remaining = t_end - t;
+    if step >= remaining { (remaining, t_end) } else { (step, t + step) }
 }

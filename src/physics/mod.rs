@@ -41,3 +41,15 @@ pub struct Effects {
     /// Gravitational acceleration (m/s²), if named.
     pub gravity: Option<crate::state::Vec2>,
 }
+
+pub mod drag;
+pub mod dynamics;
+pub mod gravity;
+pub mod magnus;
+pub mod saffman;
+pub mod torque;
+
+pub use dynamics::{
+    DennisTorque, DynamicsVisitor, Dynamics, ForceBreakdown, Lift, NoLift, NoSaffman, NoTorque, OesterleBuiDinh,
+    RubinowKeller, Saffman, ShearLift, Slip, StokesTorque, Torque, forces_at, with_dynamics,
+};
