@@ -205,8 +205,8 @@ impl Integrator {
                 if !atol.iter().all(|a| a.is_finite() && *a >= 0.0) {
                     return Err(IntegrationError::InvalidParameter { what: "atol must be finite and ≥ 0" });
                 }
-                if !ok_step(max_step) {
-                    return Err(IntegrationError::InvalidParameter { what: "max_step must be finite and > 0" });
+                if !(max_step > 0.0) {
+                    return Err(IntegrationError::InvalidParameter { what: "max_step must be > 0 (may be infinite)" });
                 }
             }
         }
