@@ -9,14 +9,22 @@ const RHO: f64 = 1.2;
 const MU: f64 = 1.8e-5;
 
 fn particle(d: f64) -> ParticleProps {
-    ParticleProps { diameter: d, density: 3950.0 }
+    ParticleProps {
+        diameter: d,
+        density: 3950.0,
+    }
 }
 
 fn air(u: Vec2) -> Uniform {
     Uniform::new(u, RHO, MU)
 }
 
-fn dynamics<'a, T: Torque>(field: &'a dyn CarrierField, p: ParticleProps, drag: DragLaw, torque: T) -> Dynamics<'a, NoLift, T, NoSaffman> {
+fn dynamics<'a, T: Torque>(
+    field: &'a dyn CarrierField,
+    p: ParticleProps,
+    drag: DragLaw,
+    torque: T,
+) -> Dynamics<'a, NoLift, T, NoSaffman> {
     Dynamics::new(field, p, drag, NoLift, torque, NoSaffman, Vec2::zeros())
 }
 
@@ -80,7 +88,13 @@ fn fixed(kind: &str, h: f64) -> IntegratorKind {
 fn dopri(rtol: f64, scale_x: f64, scale_v: f64) -> IntegratorKind {
     IntegratorKind::Dopri5 {
         rtol,
-        atol: StateVec::new(rtol * scale_x, rtol * scale_x, rtol * scale_v, rtol * scale_v, rtol * 1.0),
+        atol: StateVec::new(
+            rtol * scale_x,
+            rtol * scale_x,
+            rtol * scale_v,
+            rtol * scale_v,
+            rtol * 1.0,
+        ),
         max_step: f64::INFINITY,
     }
 }
@@ -96,7 +110,13 @@ struct Case {
 fn stokes_case() -> Case {
     let u = Vec2::new(10.0, 0.0);
     let p = particle(1e-4);
-    Case { field: air(u), p, u, y0: StateVec::new(0.0, 0.0, 0.0, 5.0, 0.0), tau: p.tau_p(MU) }
+    Case {
+        field: air(u),
+        p,
+        u,
+        y0: StateVec::new(0.0, 0.0, 0.0, 5.0, 0.0),
+        tau: p.tau_p(MU),
+    }
 }
 
 #[test]
@@ -105,10 +125,16 @@ fn fixed_step_orders_on_stokes_drag_in_uniform_flow() {
     let rhs = dynamics(&c.field, c.p, DragLaw::Stokes, NoTorque);
     let t_end = c.tau;
     let exact = stokes_exact(&c.y0, c.u, c.tau, t_end);
-    let hs: Vec<f64> = [10.0, 20.0, 40.0, 80.0, 160.0].iter().map(|n| t_end / n).collect();
+    let hs: Vec<f64> = [10.0, 20.0, 40.0, 80.0, 160.0]
+        .iter()
+        .map(|n| t_end / n)
+        .collect();
     let l = c.u.norm() * c.tau;
     for (kind, order) in [("euler", 1.0), ("rk4", 4.0)] {
-        let es: Vec<f64> = hs.iter().map(|&h| err(&run(&rhs, fixed(kind, h), c.y0, t_end).0, &exact, l, 10.0)).collect();
+        let es: Vec<f64> = hs
+            .iter()
+            .map(|&h| err(&run(&rhs, fixed(kind, h), c.y0, t_end).0, &exact, l, 10.0))
+            .collect();
         let s = slope(&hs, &es);
         eprintln!("stokes/uniform {kind}: order {s:.4} {es:?}");
         assert!((s - order).abs() < 0.15, "{kind}: slope {s}, errors {es:?}");
@@ -116,7 +142,11 @@ fn fixed_step_orders_on_stokes_drag_in_uniform_flow() {
     // exponential: exact to round-off at any step, even one step for the whole interval
     for n in [1.0, 3.0, 160.0] {
         let (y, _) = run(&rhs, fixed("exponential", t_end / n), c.y0, t_end);
-        assert!(err(&y, &exact, l, 10.0) < 1e-13, "n = {n}: {}", err(&y, &exact, l, 10.0));
+        assert!(
+            err(&y, &exact, l, 10.0) < 1e-13,
+            "n = {n}: {}",
+            err(&y, &exact, l, 10.0)
+        );
     }
 }
 
@@ -126,7 +156,10 @@ fn dense_output_at_midstep_has_the_methods_order() {
     let rhs = dynamics(&c.field, c.p, DragLaw::Stokes, NoTorque);
     let t_end = c.tau;
     let l = c.u.norm() * c.tau;
-    let hs: Vec<f64> = [10.0, 20.0, 40.0, 80.0, 160.0].iter().map(|n| t_end / n).collect();
+    let hs: Vec<f64> = [10.0, 20.0, 40.0, 80.0, 160.0]
+        .iter()
+        .map(|n| t_end / n)
+        .collect();
     for (kind, order) in [("euler", 1.0), ("rk4", 4.0)] {
         let es: Vec<f64> = hs
             .iter()
@@ -138,7 +171,10 @@ fn dense_output_at_midstep_has_the_methods_order() {
             .collect();
         let s = slope(&hs, &es);
         eprintln!("stokes/uniform {kind} dense θ=0.5: order {s:.3}");
-        assert!((s - order).abs() < 0.2, "{kind}: dense slope {s}, errors {es:?}");
+        assert!(
+            (s - order).abs() < 0.2,
+            "{kind}: dense slope {s}, errors {es:?}"
+        );
     }
     // exponential dense output is exact too
     let (_, last) = run(&rhs, fixed("exponential", t_end / 2.0), c.y0, t_end);
@@ -160,11 +196,27 @@ fn exponential_is_second_order_on_nonlinear_drag() {
     let t_end = 0.02; // several effective relaxation times τ_p/f
     let (reference, _) = run(&rhs, dopri(1e-13, 1.0, 50.0), y0, t_end);
     let l = 1.0;
-    let hs: Vec<f64> = [20.0, 40.0, 80.0, 160.0, 320.0].iter().map(|n| t_end / n).collect();
-    let es: Vec<f64> = hs.iter().map(|&h| err(&run(&rhs, fixed("exponential", h), y0, t_end).0, &reference, l, 50.0)).collect();
+    let hs: Vec<f64> = [20.0, 40.0, 80.0, 160.0, 320.0]
+        .iter()
+        .map(|n| t_end / n)
+        .collect();
+    let es: Vec<f64> = hs
+        .iter()
+        .map(|&h| {
+            err(
+                &run(&rhs, fixed("exponential", h), y0, t_end).0,
+                &reference,
+                l,
+                50.0,
+            )
+        })
+        .collect();
     let s = slope(&hs, &es);
     eprintln!("schiller-naumann/uniform exponential: order {s:.4} {es:?}");
-    assert!((s - 2.0).abs() < 0.2, "exponential slope {s}, errors {es:?}");
+    assert!(
+        (s - 2.0).abs() < 0.2,
+        "exponential slope {s}, errors {es:?}"
+    );
     // dense output at θ = 0.5 converges at the same order
     let es: Vec<f64> = hs
         .iter()
@@ -176,9 +228,22 @@ fn exponential_is_second_order_on_nonlinear_drag() {
         .collect();
     let s = slope(&hs, &es);
     eprintln!("schiller-naumann/uniform exponential dense θ=0.5: order {s:.3}");
-    assert!((s - 2.0).abs() < 0.3, "exponential dense slope {s}, errors {es:?}");
+    assert!(
+        (s - 2.0).abs() < 0.3,
+        "exponential dense slope {s}, errors {es:?}"
+    );
     // and RK4 is fourth order on the same problem
-    let es: Vec<f64> = hs.iter().map(|&h| err(&run(&rhs, fixed("rk4", h), y0, t_end).0, &reference, l, 50.0)).collect();
+    let es: Vec<f64> = hs
+        .iter()
+        .map(|&h| {
+            err(
+                &run(&rhs, fixed("rk4", h), y0, t_end).0,
+                &reference,
+                l,
+                50.0,
+            )
+        })
+        .collect();
     let s = slope(&hs, &es);
     eprintln!("schiller-naumann/uniform rk4: order {s:.4} {es:?}");
     assert!((s - 4.0).abs() < 0.3, "rk4 slope {s}, errors {es:?}");
@@ -196,9 +261,22 @@ fn all_methods_converge_on_a_potential_cylinder_trajectory() {
     let y0 = StateVec::new(x0.x, x0.y, u0.x, u0.y, 0.0);
     let t_end = 4.0 * r / 200.0;
     let (reference, _) = run(&rhs, dopri(1e-12, r, 200.0), y0, t_end);
-    let hs: Vec<f64> = [25.0, 50.0, 100.0, 200.0].iter().map(|n| t_end / n).collect();
+    let hs: Vec<f64> = [25.0, 50.0, 100.0, 200.0]
+        .iter()
+        .map(|n| t_end / n)
+        .collect();
     for (kind, order) in [("euler", 1.0), ("rk4", 4.0), ("exponential", 2.0)] {
-        let es: Vec<f64> = hs.iter().map(|&h| err(&run(&rhs, fixed(kind, h), y0, t_end).0, &reference, r, 200.0)).collect();
+        let es: Vec<f64> = hs
+            .iter()
+            .map(|&h| {
+                err(
+                    &run(&rhs, fixed(kind, h), y0, t_end).0,
+                    &reference,
+                    r,
+                    200.0,
+                )
+            })
+            .collect();
         let s = slope(&hs, &es);
         eprintln!("potential cylinder {kind}: order {s:.3}");
         assert!((s - order).abs() < 0.3, "{kind}: slope {s}, errors {es:?}");
@@ -226,14 +304,23 @@ fn dopri5_error_follows_the_tolerance() {
             y = s.y1;
         }
         let e = err(&y, &exact, l, 10.0);
-        eprintln!("dopri5 rtol {rtol:e}: error {e:.2e}, dense {worst_mid:.2e}, {:?}", it.stats());
+        eprintln!(
+            "dopri5 rtol {rtol:e}: error {e:.2e}, dense {worst_mid:.2e}, {:?}",
+            it.stats()
+        );
         assert!(e < 20.0 * rtol, "rtol {rtol}: error {e}");
-        assert!(worst_mid < 50.0 * rtol, "rtol {rtol}: dense error {worst_mid}");
+        assert!(
+            worst_mid < 50.0 * rtol,
+            "rtol {rtol}: dense error {worst_mid}"
+        );
         assert!(e < prev, "error must decrease with rtol");
         prev = e;
         // FSAL: six evaluations per trial step after the first, plus the initial f0 and hinit
         let st = it.stats();
-        assert!(st.rhs_evals <= 6 * (st.accepted + st.rejected) + 2, "{st:?}");
+        assert!(
+            st.rhs_evals <= 6 * (st.accepted + st.rejected) + 2,
+            "{st:?}"
+        );
     }
 }
 
@@ -279,13 +366,20 @@ fn spin_relaxes_exactly_with_stokes_torque() {
             let s = it.advance(&rhs, t, &y, t_end).unwrap();
             for th in [0.25, 0.5, 0.75] {
                 let exact = 1.0e4 * (-s.time_at(th) / tau_w).exp();
-                assert!((s.at(th)[4] - exact).abs() < 1e-10 * 1.0e4, "{kind:?} dense at {th}");
+                assert!(
+                    (s.at(th)[4] - exact).abs() < 1e-10 * 1.0e4,
+                    "{kind:?} dense at {th}"
+                );
             }
             t = s.t1;
             y = s.y1;
         }
         let exact = 1.0e4 * (-t_end / tau_w).exp();
-        assert!((y[4] - exact).abs() < 1e-11 * 1.0e4, "{kind:?}: {} vs {exact}", y[4]);
+        assert!(
+            (y[4] - exact).abs() < 1e-11 * 1.0e4,
+            "{kind:?}: {} vs {exact}",
+            y[4]
+        );
     }
 }
 
@@ -313,7 +407,10 @@ fn stiff_particle_exponential_converges_to_the_gas_and_explicit_methods_refuse()
             t = s.t1;
             y = s.y1;
         }
-        assert!((y[2] - u.x).abs() < 1e-9 && (y[3] - u.y).abs() < 1e-9, "{drag:?}: {y}");
+        assert!(
+            (y[2] - u.x).abs() < 1e-9 && (y[3] - u.y).abs() < 1e-9,
+            "{drag:?}: {y}"
+        );
         assert!(y[4].abs() < 1e-9);
         // position: x = x0 + u t + (v0 − u) τ (1 − e^{−t/τ}) for Stokes drag
         if drag == DragLaw::Stokes {
@@ -323,13 +420,18 @@ fn stiff_particle_exponential_converges_to_the_gas_and_explicit_methods_refuse()
         for kind in ["euler", "rk4"] {
             let mut it = Integrator::new(fixed(kind, h));
             match it.advance(&rhs, 0.0, &y0, 10.0 * h) {
-                Err(IntegrationError::TooStiff { lambda_h, .. }) => assert!(lambda_h >= 1e6 * 0.999),
+                Err(IntegrationError::TooStiff { lambda_h, .. }) => {
+                    assert!(lambda_h >= 1e6 * 0.999)
+                }
                 other => panic!("{kind}: expected TooStiff, got {other:?}"),
             }
         }
         // Dormand–Prince's step control copes (small steps) and also converges to the gas
         let (yd, _) = run(&rhs, dopri(1e-6, 1e-3, 10.0), y0, 50.0 * tau);
-        assert!((yd[2] - u.x).abs() < 1e-4 && (yd[3] - u.y).abs() < 1e-4, "{yd}");
+        assert!(
+            (yd[2] - u.x).abs() < 1e-4 && (yd[3] - u.y).abs() < 1e-4,
+            "{yd}"
+        );
     }
 }
 
@@ -347,7 +449,12 @@ fn lawson_spin_lets_explicit_steps_exceed_the_spin_stability_limit() {
     let (y, _) = run(&rhs, fixed("rk4", 2.5 * tau), y0, t_end);
     let (reference, _) = run(&rhs, dopri(1e-12, 1.0, 10.0), y0, t_end);
     assert!(y[4].is_finite() && y[4].abs() <= 2e5);
-    assert!((y[4] - reference[4]).abs() < 1e-6 * 2e5, "{} vs {}", y[4], reference[4]);
+    assert!(
+        (y[4] - reference[4]).abs() < 1e-6 * 2e5,
+        "{} vs {}",
+        y[4],
+        reference[4]
+    );
 }
 
 /// The state blowing up is an error, not garbage.
@@ -363,7 +470,11 @@ fn non_finite_state_is_reported() {
             (0.0, 0.0)
         }
     }
-    for kind in [fixed("euler", 0.1), fixed("rk4", 0.1), fixed("exponential", 0.1)] {
+    for kind in [
+        fixed("euler", 0.1),
+        fixed("rk4", 0.1),
+        fixed("exponential", 0.1),
+    ] {
         let mut it = Integrator::new(kind);
         let (mut t, mut y) = (0.0, StateVec::zeros());
         let e = loop {
@@ -376,7 +487,10 @@ fn non_finite_state_is_reported() {
                 Err(e) => break e,
             }
         };
-        assert!(matches!(e, IntegrationError::NonFinite { .. }), "{kind:?}: {e:?}");
+        assert!(
+            matches!(e, IntegrationError::NonFinite { .. }),
+            "{kind:?}: {e:?}"
+        );
         assert!(t <= 0.6);
     }
     // the adaptive method cannot get past t = 0.5 either: it shrinks until it gives up
@@ -392,7 +506,12 @@ fn non_finite_state_is_reported() {
         }
     };
     assert!(
-        matches!(e, IntegrationError::NonFinite { .. } | IntegrationError::StepSizeUnderflow { .. } | IntegrationError::TooManyRejections { .. }),
+        matches!(
+            e,
+            IntegrationError::NonFinite { .. }
+                | IntegrationError::StepSizeUnderflow { .. }
+                | IntegrationError::TooManyRejections { .. }
+        ),
         "{e:?}"
     );
 }
@@ -402,14 +521,26 @@ fn bad_arguments_are_errors() {
     let c = stokes_case();
     let rhs = dynamics(&c.field, c.p, DragLaw::Stokes, NoTorque);
     let mut it = Integrator::new(fixed("rk4", 0.1));
-    assert!(matches!(it.advance(&rhs, 1.0, &c.y0, 1.0), Err(IntegrationError::EmptyInterval { .. })));
-    assert!(matches!(it.advance(&rhs, 0.0, &c.y0, f64::NAN), Err(IntegrationError::EmptyInterval { .. })));
+    assert!(matches!(
+        it.advance(&rhs, 1.0, &c.y0, 1.0),
+        Err(IntegrationError::EmptyInterval { .. })
+    ));
+    assert!(matches!(
+        it.advance(&rhs, 0.0, &c.y0, f64::NAN),
+        Err(IntegrationError::EmptyInterval { .. })
+    ));
     let mut it = Integrator::new(fixed("rk4", -0.1));
-    assert!(matches!(it.advance(&rhs, 0.0, &c.y0, 1.0), Err(IntegrationError::InvalidParameter { .. })));
+    assert!(matches!(
+        it.advance(&rhs, 0.0, &c.y0, 1.0),
+        Err(IntegrationError::InvalidParameter { .. })
+    ));
     let mut bad = c.y0;
     bad[0] = f64::INFINITY;
     let mut it = Integrator::new(fixed("rk4", 0.1));
-    assert!(matches!(it.advance(&rhs, 0.0, &bad, 1.0), Err(IntegrationError::NonFinite { .. })));
+    assert!(matches!(
+        it.advance(&rhs, 0.0, &bad, 1.0),
+        Err(IntegrationError::NonFinite { .. })
+    ));
 }
 
 #[test]

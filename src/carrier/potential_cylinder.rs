@@ -33,8 +33,20 @@ pub struct PotentialCylinder {
 
 impl PotentialCylinder {
     /// Potential flow past a circle.
-    pub fn new(centre: Point2, radius: f64, free_stream: Vec2, density: f64, viscosity: f64) -> Self {
-        Self { centre, radius, free_stream, density, viscosity }
+    pub fn new(
+        centre: Point2,
+        radius: f64,
+        free_stream: Vec2,
+        density: f64,
+        viscosity: f64,
+    ) -> Self {
+        Self {
+            centre,
+            radius,
+            free_stream,
+            density,
+            viscosity,
+        }
     }
 
     /// Gas velocity at `p` (m/s).
@@ -56,7 +68,11 @@ impl PotentialCylinder {
 impl CarrierField for PotentialCylinder {
     #[inline]
     fn sample(&self, p: &Point2) -> GasSample {
-        GasSample { velocity: self.velocity(p), density: self.density, viscosity: self.viscosity }
+        GasSample {
+            velocity: self.velocity(p),
+            density: self.density,
+            viscosity: self.viscosity,
+        }
     }
     #[inline]
     fn vorticity(&self, _p: &Point2) -> f64 {
@@ -76,7 +92,12 @@ mod tests {
     }
 
     fn directions() -> [Vec2; 4] {
-        [Vec2::new(200.0, 0.0), Vec2::new(0.0, -10.0), Vec2::new(3.0, 4.0), Vec2::new(-7.0, 2.0)]
+        [
+            Vec2::new(200.0, 0.0),
+            Vec2::new(0.0, -10.0),
+            Vec2::new(3.0, 4.0),
+            Vec2::new(-7.0, 2.0),
+        ]
     }
 
     #[test]
@@ -109,7 +130,11 @@ mod tests {
     fn tends_to_the_free_stream_far_away() {
         for u in directions() {
             let f = field(u);
-            for p in [Point2::new(1e3, 0.0), Point2::new(-500.0, 700.0), Point2::new(0.0, -1e3)] {
+            for p in [
+                Point2::new(1e3, 0.0),
+                Point2::new(-500.0, 700.0),
+                Point2::new(0.0, -1e3),
+            ] {
                 // deviation ~ U R²/ρ²
                 assert!((f.velocity(&p) - u).norm() <= 1e-8 * u.norm());
             }
@@ -120,7 +145,13 @@ mod tests {
     fn matches_the_classical_formula_for_a_stream_along_x() {
         let big_u = 200.0;
         let f = PotentialCylinder::new(Point2::origin(), R, Vec2::new(big_u, 0.0), 1.2, 1.8e-5);
-        for (x, y) in [(-0.1, 0.02), (0.07, -0.03), (0.0, 0.051), (-0.25, 0.0), (0.04, 0.04)] {
+        for (x, y) in [
+            (-0.1, 0.02),
+            (0.07, -0.03),
+            (0.0, 0.051),
+            (-0.25, 0.0),
+            (0.04, 0.04),
+        ] {
             let rho4 = (x * x + y * y) * (x * x + y * y);
             let ux = big_u * (1.0 - R * R * (x * x - y * y) / rho4);
             let uy = -2.0 * big_u * R * R * x * y / rho4;
@@ -134,7 +165,13 @@ mod tests {
         for u in directions() {
             let f = field(u);
             let scale = u.norm() / R;
-            for (dx, dy) in [(0.06, 0.0), (-0.04, 0.045), (0.1, -0.2), (0.0, 0.0501), (0.03, 0.08)] {
+            for (dx, dy) in [
+                (0.06, 0.0),
+                (-0.04, 0.045),
+                (0.1, -0.2),
+                (0.0, 0.0501),
+                (0.03, 0.08),
+            ] {
                 let p = f.centre + Vec2::new(dx, dy);
                 let h = 1e-6;
                 assert!(divergence(&f, p, h).abs() < 1e-6 * scale);
@@ -150,7 +187,11 @@ mod tests {
         // the analytic continuation is still a potential flow just inside the wall
         let p = f.centre + Vec2::new(-0.9 * R, 0.1 * R);
         assert!(divergence(&f, p, 1e-7).abs() < 1e-6 * 200.0 / R);
-        for q in [f.centre, f.centre + Vec2::new(1e-300, 0.0), f.centre + Vec2::new(0.2 * R, 0.1 * R)] {
+        for q in [
+            f.centre,
+            f.centre + Vec2::new(1e-300, 0.0),
+            f.centre + Vec2::new(0.2 * R, 0.1 * R),
+        ] {
             let v = f.velocity(&q);
             assert!(v.x.is_finite() && v.y.is_finite());
         }

@@ -25,10 +25,26 @@ pub struct Stagnation {
 
 impl Stagnation {
     /// A stagnation-point flow; `normal` is normalised (a zero normal gives the +y normal).
-    pub fn new(origin: Point2, normal: Vec2, strain_rate: f64, density: f64, viscosity: f64) -> Self {
+    pub fn new(
+        origin: Point2,
+        normal: Vec2,
+        strain_rate: f64,
+        density: f64,
+        viscosity: f64,
+    ) -> Self {
         let len = normal.norm();
-        let normal = if len > 0.0 && len.is_finite() { normal / len } else { Vec2::new(0.0, 1.0) };
-        Self { origin, normal, strain_rate, density, viscosity }
+        let normal = if len > 0.0 && len.is_finite() {
+            normal / len
+        } else {
+            Vec2::new(0.0, 1.0)
+        };
+        Self {
+            origin,
+            normal,
+            strain_rate,
+            density,
+            viscosity,
+        }
     }
 
     /// Gas velocity at `p` (m/s).
@@ -44,7 +60,11 @@ impl Stagnation {
 impl CarrierField for Stagnation {
     #[inline]
     fn sample(&self, p: &Point2) -> GasSample {
-        GasSample { velocity: self.velocity(p), density: self.density, viscosity: self.viscosity }
+        GasSample {
+            velocity: self.velocity(p),
+            density: self.density,
+            viscosity: self.viscosity,
+        }
     }
     #[inline]
     fn vorticity(&self, _p: &Point2) -> f64 {
@@ -83,8 +103,18 @@ mod tests {
 
     #[test]
     fn divergence_free_and_irrotational() {
-        let f = Stagnation::new(Point2::new(0.1, 0.0), Vec2::new(1.0, -1.0), 50.0, 1.2, 1.8e-5);
-        for p in [Point2::new(0.3, 0.2), Point2::new(-1.0, 0.5), Point2::new(0.1, 0.0)] {
+        let f = Stagnation::new(
+            Point2::new(0.1, 0.0),
+            Vec2::new(1.0, -1.0),
+            50.0,
+            1.2,
+            1.8e-5,
+        );
+        for p in [
+            Point2::new(0.3, 0.2),
+            Point2::new(-1.0, 0.5),
+            Point2::new(0.1, 0.0),
+        ] {
             assert!(divergence(&f, p, 1e-5).abs() < 1e-8);
             assert!(curl(&f, p, 1e-5).abs() < 1e-8);
             assert_eq!(f.vorticity(&p), 0.0);
@@ -95,8 +125,20 @@ mod tests {
     fn matches_the_nose_of_the_cylinder_flow() {
         // a = 2U/R at the front of a cylinder in potential flow (physics.md, Stk_crit = 1/8)
         let (big_u, r) = (10.0, 0.01);
-        let cyl = crate::carrier::PotentialCylinder::new(Point2::origin(), r, Vec2::new(big_u, 0.0), 1.2, 1.8e-5);
-        let st = Stagnation::new(Point2::new(-r, 0.0), Vec2::new(-1.0, 0.0), 2.0 * big_u / r, 1.2, 1.8e-5);
+        let cyl = crate::carrier::PotentialCylinder::new(
+            Point2::origin(),
+            r,
+            Vec2::new(big_u, 0.0),
+            1.2,
+            1.8e-5,
+        );
+        let st = Stagnation::new(
+            Point2::new(-r, 0.0),
+            Vec2::new(-1.0, 0.0),
+            2.0 * big_u / r,
+            1.2,
+            1.8e-5,
+        );
         let p = Point2::new(-r - 1e-7, 2e-7);
         let d = cyl.velocity(&p) - st.velocity(&p);
         assert!(d.norm() < 1e-4 * st.velocity(&p).norm(), "{d}");

@@ -19,14 +19,22 @@ pub struct Uniform {
 impl Uniform {
     /// A uniform flow.
     pub fn new(velocity: Vec2, density: f64, viscosity: f64) -> Self {
-        Self { velocity, density, viscosity }
+        Self {
+            velocity,
+            density,
+            viscosity,
+        }
     }
 }
 
 impl CarrierField for Uniform {
     #[inline]
     fn sample(&self, _p: &Point2) -> GasSample {
-        GasSample { velocity: self.velocity, density: self.density, viscosity: self.viscosity }
+        GasSample {
+            velocity: self.velocity,
+            density: self.density,
+            viscosity: self.viscosity,
+        }
     }
     #[inline]
     fn vorticity(&self, _p: &Point2) -> f64 {

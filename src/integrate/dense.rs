@@ -6,12 +6,29 @@ use crate::state::StateVec;
 #[derive(Clone, Copy, Debug)]
 enum Dense {
     /// Cubic Hermite from (y0, f0, y1, f1); Lawson-consistent spin with rate `lam_w`.
-    Hermite { f0: StateVec, f1: StateVec, lam_w: f64 },
+    Hermite {
+        f0: StateVec,
+        f1: StateVec,
+        lam_w: f64,
+    },
     /// Dormand–Prince continuous extension (Hairer's rcont3..5); spin as for Hermite from the
     /// end derivatives g0, g1.
-    Dopri { r3: StateVec, r4: StateVec, r5: StateVec, g0: f64, g1: f64, lam_w: f64, err: f64 },
+    Dopri {
+        r3: StateVec,
+        r4: StateVec,
+        r5: StateVec,
+        g0: f64,
+        g1: f64,
+        lam_w: f64,
+        err: f64,
+    },
     /// ETD2 continuous form.
-    Exponential { n0: StateVec, dn: StateVec, lam_v: f64, lam_w: f64 },
+    Exponential {
+        n0: StateVec,
+        dn: StateVec,
+        lam_v: f64,
+        lam_w: f64,
+    },
 }
 
 /// One accepted step from `(t0, y0)` to `(t1, y1)` with its dense output.
@@ -29,8 +46,22 @@ pub struct Step {
 }
 
 impl Step {
-    pub(super) fn hermite(t0: f64, t1: f64, y0: StateVec, y1: StateVec, f0: StateVec, f1: StateVec, lam_w: f64) -> Self {
-        Self { t0, t1, y0, y1, dense: Dense::Hermite { f0, f1, lam_w } }
+    pub(super) fn hermite(
+        t0: f64,
+        t1: f64,
+        y0: StateVec,
+        y1: StateVec,
+        f0: StateVec,
+        f1: StateVec,
+        lam_w: f64,
+    ) -> Self {
+        Self {
+            t0,
+            t1,
+            y0,
+            y1,
+            dense: Dense::Hermite { f0, f1, lam_w },
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -47,7 +78,21 @@ impl Step {
         lam_w: f64,
         err: f64,
     ) -> Self {
-        Self { t0, t1, y0, y1, dense: Dense::Dopri { r3, r4, r5, g0, g1, lam_w, err } }
+        Self {
+            t0,
+            t1,
+            y0,
+            y1,
+            dense: Dense::Dopri {
+                r3,
+                r4,
+                r5,
+                g0,
+                g1,
+                lam_w,
+                err,
+            },
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -61,7 +106,18 @@ impl Step {
         lam_v: f64,
         lam_w: f64,
     ) -> Self {
-        Self { t0, t1, y0, y1, dense: Dense::Exponential { n0, dn, lam_v, lam_w } }
+        Self {
+            t0,
+            t1,
+            y0,
+            y1,
+            dense: Dense::Exponential {
+                n0,
+                dn,
+                lam_v,
+                lam_w,
+            },
+        }
     }
 
     /// Step size t1 − t0 (s).
@@ -88,7 +144,11 @@ impl Step {
     /// State at t0 + θ h, θ ∈ [0, 1] (θ is clamped to that range; θ = 0 and 1 give y0 and y1
     /// exactly).
     pub fn at(&self, theta: f64) -> StateVec {
-        let th = if theta.is_nan() { 0.0 } else { theta.clamp(0.0, 1.0) };
+        let th = if theta.is_nan() {
+            0.0
+        } else {
+            theta.clamp(0.0, 1.0)
+        };
         if th == 0.0 {
             return self.y0;
         }
@@ -103,14 +163,27 @@ impl Step {
                 y[4] = spin(self.y0[4], self.y1[4], f0[4], f1[4], lam_w, h, th);
                 y
             }
-            Dense::Dopri { r3, r4, r5, g0, g1, lam_w, .. } => {
+            Dense::Dopri {
+                r3,
+                r4,
+                r5,
+                g0,
+                g1,
+                lam_w,
+                ..
+            } => {
                 let s1 = 1.0 - th;
                 let r2 = self.y1 - self.y0;
                 let mut y = self.y0 + th * (r2 + s1 * (r3 + th * (r4 + s1 * r5)));
                 y[4] = spin(self.y0[4], self.y1[4], g0, g1, lam_w, h, th);
                 y
             }
-            Dense::Exponential { n0, dn, lam_v, lam_w } => flow(&self.y0, &n0, &dn, lam_v, lam_w, h, th * h),
+            Dense::Exponential {
+                n0,
+                dn,
+                lam_v,
+                lam_w,
+            } => flow(&self.y0, &n0, &dn, lam_v, lam_w, h, th * h),
         }
     }
 }
@@ -119,7 +192,12 @@ impl Step {
 #[inline]
 fn hermite_basis(th: f64) -> (f64, f64, f64, f64) {
     let s1 = 1.0 - th;
-    ((1.0 + 2.0 * th) * s1 * s1, th * s1 * s1, th * th * (3.0 - 2.0 * th), th * th * (th - 1.0))
+    (
+        (1.0 + 2.0 * th) * s1 * s1,
+        th * s1 * s1,
+        th * th * (3.0 - 2.0 * th),
+        th * th * (th - 1.0),
+    )
 }
 
 /// Spin inside a Lawson step (see the module docs of `integrate`): Hermite on

@@ -12,9 +12,30 @@ const A: [[f64; 6]; 7] = [
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
 ];
 /// y5 − y4 weights (Hairer's e1..e7).
 const E: [f64; 7] = [
@@ -79,7 +100,11 @@ pub(super) fn initial_step<R: Rhs>(
 ) -> (f64, u64) {
     let dnf = scaled_max(f0, y0, y0, rtol, atol);
     let dny = scaled_max(y0, y0, y0, rtol, atol);
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { 0.01 * dny / dnf };
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        0.01 * dny / dnf
+    };
     h = h.min(max_step).min(remaining);
     let y1 = y0 + h * f0;
     let f1 = rhs.eval(t + h, &y1);
@@ -166,11 +191,21 @@ pub(super) fn step<R: Rhs>(
         }
     }
     e[4] = ew;
-    let err = if all_finite(&y1) && all_finite(&f1) { scaled_max(&e, y0, &y1, rtol, atol) } else { f64::INFINITY };
+    let err = if all_finite(&y1) && all_finite(&f1) {
+        scaled_max(&e, y0, &y1, rtol, atol)
+    } else {
+        f64::INFINITY
+    };
 
     let r2 = y1 - y0;
     let r3 = h * f0 - r2;
     let r4 = r2 - h * f1 - r3;
     let step = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lam_w, err);
-    Trial { step, err, f1, rates1, evals: 6 }
+    Trial {
+        step,
+        err,
+        f1,
+        rates1,
+        evals: 6,
+    }
 }

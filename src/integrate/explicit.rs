@@ -16,7 +16,12 @@ pub const EULER_LIMIT: f64 = 2.0;
 pub const RK4_LIMIT: f64 = 2.785;
 
 /// Refuse a fixed explicit step whose slip relaxation `λ_v h` is beyond the stability limit.
-pub fn check_stiffness(method: &'static str, lam_v: f64, h: f64, limit: f64) -> Result<(), IntegrationError> {
+pub fn check_stiffness(
+    method: &'static str,
+    lam_v: f64,
+    h: f64,
+    limit: f64,
+) -> Result<(), IntegrationError> {
     let lambda_h = lam_v * h;
     if lambda_h > limit {
         return Err(IntegrationError::TooStiff {
@@ -38,7 +43,14 @@ pub(crate) fn decay(z: f64, c: f64) -> f64 {
 }
 
 /// One explicit Euler step with Lawson spin; returns (y1, rhs evaluations).
-pub fn euler_step<R: Rhs>(_rhs: &R, _t: f64, y0: &StateVec, f0: &StateVec, lam_w: f64, h: f64) -> (StateVec, u64) {
+pub fn euler_step<R: Rhs>(
+    _rhs: &R,
+    _t: f64,
+    y0: &StateVec,
+    f0: &StateVec,
+    lam_w: f64,
+    h: f64,
+) -> (StateVec, u64) {
     let z = lam_w * h;
     let mut y1 = y0 + h * f0;
     let kappa = f0[4] + lam_w * y0[4];
@@ -47,7 +59,14 @@ pub fn euler_step<R: Rhs>(_rhs: &R, _t: f64, y0: &StateVec, f0: &StateVec, lam_w
 }
 
 /// One classical RK4 step with Lawson spin; returns (y1, rhs evaluations).
-pub fn rk4_step<R: Rhs>(rhs: &R, t: f64, y0: &StateVec, f0: &StateVec, lam_w: f64, h: f64) -> (StateVec, u64) {
+pub fn rk4_step<R: Rhs>(
+    rhs: &R,
+    t: f64,
+    y0: &StateVec,
+    f0: &StateVec,
+    lam_w: f64,
+    h: f64,
+) -> (StateVec, u64) {
     let z = lam_w * h;
     let e_half = decay(z, 0.5);
     let e_one = decay(z, 1.0);

@@ -23,12 +23,26 @@ use crate::state::StateVec;
 /// `N(y) = f(y) − L y` for the frozen rates.
 #[inline]
 fn nonlinear(f: &StateVec, y: &StateVec, lam_v: f64, lam_w: f64) -> StateVec {
-    StateVec::new(f[0] - y[2], f[1] - y[3], f[2] + lam_v * y[2], f[3] + lam_v * y[3], f[4] + lam_w * y[4])
+    StateVec::new(
+        f[0] - y[2],
+        f[1] - y[3],
+        f[2] + lam_v * y[2],
+        f[3] + lam_v * y[3],
+        f[4] + lam_w * y[4],
+    )
 }
 
 /// `y(s) = e^{sL} y0 + s φ1(sL) n0 + (s²/h) φ2(sL) dn`.
 #[inline]
-pub(super) fn flow(y0: &StateVec, n0: &StateVec, dn: &StateVec, lam_v: f64, lam_w: f64, h: f64, s: f64) -> StateVec {
+pub(super) fn flow(
+    y0: &StateVec,
+    n0: &StateVec,
+    dn: &StateVec,
+    lam_v: f64,
+    lam_w: f64,
+    h: f64,
+    s: f64,
+) -> StateVec {
     let (ev, p1v, p2v, p3v) = phi0123(-lam_v * s);
     let (ew, p1w, p2w, _) = phi0123(-lam_w * s);
     let g = if h > 0.0 { s * s / h } else { 0.0 };

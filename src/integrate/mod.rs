@@ -26,8 +26,8 @@
 
 mod dense;
 mod dopri5;
-mod exponential;
 mod explicit;
+mod exponential;
 pub mod phi;
 
 use crate::state::StateVec;
@@ -43,7 +43,11 @@ pub enum IntegratorKind {
     Rk4 { step: f64 },
     /// Dormand–Prince 5(4) with error control and 4th-order dense output.
     /// The error of component i is measured against `atol[i] + rtol·|y_i|`.
-    Dopri5 { rtol: f64, atol: StateVec, max_step: f64 },
+    Dopri5 {
+        rtol: f64,
+        atol: StateVec,
+        max_step: f64,
+    },
     /// Exponential integrator (ETD2): exact for linear drag in uniform flow, stable for any
     /// step/τ ratio. Fixed step (s).
     Exponential { step: f64 },
@@ -77,20 +81,31 @@ pub struct Stats {
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
 pub enum IntegrationError {
     /// `t_end` is not after `t` (or either is not finite).
-    #[error("cannot integrate from t = {t} s to t_end = {t_end} s: the end must be finite and after the start")]
+    #[error(
+        "cannot integrate from t = {t} s to t_end = {t_end} s: the end must be finite and after the start"
+    )]
     EmptyInterval { t: f64, t_end: f64 },
     /// An integrator parameter is out of range.
     #[error("invalid integrator parameter: {what}")]
     InvalidParameter { what: &'static str },
     /// The state or its derivative is not finite.
-    #[error("the particle state became non-finite at t = {t} s (step {h} s); the equations blew up")]
+    #[error(
+        "the particle state became non-finite at t = {t} s (step {h} s); the equations blew up"
+    )]
     NonFinite { t: f64, h: f64 },
     /// A fixed explicit step is beyond the method's stability limit for the slip relaxation.
     #[error(
         "{method} step {h} s is unstable for this particle: λ_v·h = {lambda_h:.3} exceeds {limit} \
          (τ_p ≈ {tau:.3e} s); use a step below {max_step:.3e} s or the `exponential` integrator"
     )]
-    TooStiff { method: &'static str, h: f64, lambda_h: f64, limit: f64, tau: f64, max_step: f64 },
+    TooStiff {
+        method: &'static str,
+        h: f64,
+        lambda_h: f64,
+        limit: f64,
+        tau: f64,
+        max_step: f64,
+    },
     /// The adaptive step fell below what the floating-point time can resolve.
     #[error("step size underflow at t = {t} s (h = {h} s): the tolerances cannot be met")]
     StepSizeUnderflow { t: f64, h: f64 },
@@ -107,6 +122,9 @@ struct Cached {
     f: StateVec,
     rates: (f64, f64),
 }
+
+/// One fixed explicit step: (rhs, t, y0, f0, λ_ω, h) → (y1, rhs evaluations).
+type ExplicitStep<R> = fn(&R, f64, &StateVec, &StateVec, f64, f64) -> (StateVec, u64);
 
 /// A time integrator with its step-size memory, FSAL cache and counters.
 #[derive(Clone, Debug)]
@@ -127,7 +145,13 @@ pub(crate) fn all_finite(y: &StateVec) -> bool {
 impl Integrator {
     /// A fresh integrator.
     pub fn new(kind: IntegratorKind) -> Self {
-        Self { kind, cache: None, h_next: 0.0, err_old: 1e-4, stats: Stats::default() }
+        Self {
+            kind,
+            cache: None,
+            h_next: 0.0,
+            err_old: 1e-4,
+            stats: Stats::default(),
+        }
     }
 
     /// The method and its parameters.
@@ -149,7 +173,13 @@ impl Integrator {
     }
 
     /// One accepted step from (t, y), never past t_end; retries rejected steps internally.
-    pub fn advance<R: Rhs>(&mut self, rhs: &R, t: f64, y: &StateVec, t_end: f64) -> Result<Step, IntegrationError> {
+    pub fn advance<R: Rhs>(
+        &mut self,
+        rhs: &R,
+        t: f64,
+        y: &StateVec,
+        t_end: f64,
+    ) -> Result<Step, IntegrationError> {
         if !(t.is_finite() && t_end.is_finite() && t_end > t) {
             return Err(IntegrationError::EmptyInterval { t, t_end });
         }
@@ -183,9 +213,11 @@ impl Integrator {
                 self.stats.accepted += 1;
                 s
             }
-            IntegratorKind::Dopri5 { rtol, atol, max_step } => {
-                self.dopri5(rhs, t, y, f0, rates, t_end, rtol, &atol, max_step)?
-            }
+            IntegratorKind::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => self.dopri5(rhs, t, y, f0, rates, t_end, rtol, &atol, max_step)?,
         };
         Ok(step)
     }
@@ -193,20 +225,34 @@ impl Integrator {
     fn validate(&self) -> Result<(), IntegrationError> {
         let ok_step = |s: f64| s.is_finite() && s > 0.0;
         match self.kind {
-            IntegratorKind::Euler { step } | IntegratorKind::Rk4 { step } | IntegratorKind::Exponential { step } => {
+            IntegratorKind::Euler { step }
+            | IntegratorKind::Rk4 { step }
+            | IntegratorKind::Exponential { step } => {
                 if !ok_step(step) {
-                    return Err(IntegrationError::InvalidParameter { what: "the step must be finite and > 0" });
+                    return Err(IntegrationError::InvalidParameter {
+                        what: "the step must be finite and > 0",
+                    });
                 }
             }
-            IntegratorKind::Dopri5 { rtol, atol, max_step } => {
+            IntegratorKind::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => {
                 if !(rtol.is_finite() && rtol > 0.0) {
-                    return Err(IntegrationError::InvalidParameter { what: "rtol must be finite and > 0" });
+                    return Err(IntegrationError::InvalidParameter {
+                        what: "rtol must be finite and > 0",
+                    });
                 }
                 if !atol.iter().all(|a| a.is_finite() && *a >= 0.0) {
-                    return Err(IntegrationError::InvalidParameter { what: "atol must be finite and ≥ 0" });
+                    return Err(IntegrationError::InvalidParameter {
+                        what: "atol must be finite and ≥ 0",
+                    });
                 }
-                if !(max_step > 0.0) {
-                    return Err(IntegrationError::InvalidParameter { what: "max_step must be > 0 (may be infinite)" });
+                if max_step.is_nan() || max_step <= 0.0 {
+                    return Err(IntegrationError::InvalidParameter {
+                        what: "max_step must be > 0 (may be infinite)",
+                    });
                 }
             }
         }
@@ -229,7 +275,7 @@ impl Integrator {
     fn fixed_explicit<R: Rhs>(
         &mut self,
         rhs: &R,
-        method: fn(&R, f64, &StateVec, &StateVec, f64, f64) -> (StateVec, u64),
+        method: ExplicitStep<R>,
         t: f64,
         y: &StateVec,
         f0: StateVec,
@@ -247,7 +293,12 @@ impl Integrator {
         if !all_finite(&f1) {
             return Err(IntegrationError::NonFinite { t: t1, h });
         }
-        self.cache = Some(Cached { t: t1, y: y1, f: f1, rates: rates1 });
+        self.cache = Some(Cached {
+            t: t1,
+            y: y1,
+            f: f1,
+            rates: rates1,
+        });
         self.stats.accepted += 1;
         Ok(Step::hermite(t, t1, *y, y1, f0, f1, rates.1))
     }
@@ -284,7 +335,7 @@ impl Integrator {
             } else {
                 t + h
             };
-            if !(h > 0.0) || t1 <= t {
+            if h.is_nan() || h <= 0.0 || t1 <= t {
                 return Err(IntegrationError::StepSizeUnderflow { t, h });
             }
             let trial = dopri5::step(rhs, t, y, &f0, rates.1, h, t1, rtol, atol);
@@ -301,13 +352,22 @@ impl Integrator {
                 self.h_next = h_new.min(max_step);
                 self.err_old = err.max(1e-4);
                 self.stats.accepted += 1;
-                self.cache = Some(Cached { t: t1, y: trial.step.y1, f: trial.f1, rates: trial.rates1 });
+                self.cache = Some(Cached {
+                    t: t1,
+                    y: trial.step.y1,
+                    f: trial.f1,
+                    rates: trial.rates1,
+                });
                 return Ok(trial.step);
             }
             self.stats.rejected += 1;
             rejections += 1;
             if rejections >= 100 {
-                return Err(IntegrationError::TooManyRejections { t, h, count: rejections });
+                return Err(IntegrationError::TooManyRejections {
+                    t,
+                    h,
+                    count: rejections,
+                });
             }
             h = dopri5::next_step_rejected(h, err);
             if h < 16.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) || !h.is_finite() {
@@ -321,5 +381,9 @@ impl Integrator {
 /// step reaches it).
 fn fixed_step(t: f64, t_end: f64, step: f64) -> (f64, f64) {
     let remaining = t_end - t;
-    if step >= remaining { (remaining, t_end) } else { (step, t + step) }
+    if step >= remaining {
+        (remaining, t_end)
+    } else {
+        (step, t + step)
+    }
 }

@@ -71,7 +71,9 @@ mod tests {
     fn branches_agree_at_one_and_large_arguments_behave() {
         let a = phi0123(-1.0 + 1e-15); // series
         let b = phi0123(-1.0); // recurrence
-        assert!((a.1 - b.1).abs() < 1e-14 && (a.2 - b.2).abs() < 1e-14 && (a.3 - b.3).abs() < 1e-14);
+        assert!(
+            (a.1 - b.1).abs() < 1e-14 && (a.2 - b.2).abs() < 1e-14 && (a.3 - b.3).abs() < 1e-14
+        );
         // x → −∞: φ_k(x) ≈ −1/((k−1)! x) (leading term), finite and positive
         let x = -1e6;
         let (e, p1, p2, p3) = phi0123(x);

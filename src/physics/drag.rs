@@ -14,8 +14,8 @@ pub const SCHILLER_NAUMANN_RE_MAX: f64 = 1000.0;
 
 /// Drag factor `f = C_D Re_p / 24` (dimensionless; f = 1 is Stokes drag) at `re_p` ≥ 0.
 ///
-/// - [`DragLaw::Stokes`]: f = 1.
-/// - [`DragLaw::SchillerNaumann`] (Schiller & Naumann 1933; Clift, Grace & Weber 1978, Table 5.2):
+/// - [`DragLaw::Stokes`] gives f = 1.
+/// - [`DragLaw::SchillerNaumann`] follows (Schiller & Naumann 1933; Clift, Grace & Weber 1978, Table 5.2):
 ///   f = 1 + 0.15 Re_p^0.687 for Re_p ≤ 1000, and C_D = 0.44 above, i.e. f = 0.44 Re_p/24.
 ///   The two branches do not meet exactly: at Re_p = 1000 they give 18.2613 and 18.3333, a
 ///   jump of +0.0720 (+0.39 %).

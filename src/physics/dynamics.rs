@@ -169,7 +169,8 @@ pub struct Dynamics<'a, L: Lift, T: Torque, S: ShearLift = NoSaffman> {
 
 impl<'a, L: Lift, T: Torque, S: ShearLift> Dynamics<'a, L, T, S> {
     /// Whether any effect needs the gas vorticity: decided at compile time.
-    pub const NEEDS_VORTICITY: bool = L::NEEDS_VORTICITY || T::NEEDS_VORTICITY || S::NEEDS_VORTICITY;
+    pub const NEEDS_VORTICITY: bool =
+        L::NEEDS_VORTICITY || T::NEEDS_VORTICITY || S::NEEDS_VORTICITY;
 
     /// The equations for `particle` in `field`; `gravity` (m/s²) is zero when not named.
     pub fn new(
@@ -210,12 +211,23 @@ impl<'a, L: Lift, T: Torque, S: ShearLift> Dynamics<'a, L, T, S> {
     fn evaluate(&self, y: &StateVec) -> (StateVec, f64, f64) {
         let p = Point2::new(y[0], y[1]);
         let gas: GasSample = self.field.sample(&p);
-        let zeta = if Self::NEEDS_VORTICITY { self.field.vorticity(&p) } else { 0.0 };
+        let zeta = if Self::NEEDS_VORTICITY {
+            self.field.vorticity(&p)
+        } else {
+            0.0
+        };
         let d = self.particle.diameter;
         let (rho, mu) = (gas.density, gas.viscosity);
         let w = Vec2::new(y[2] - gas.velocity.x, y[3] - gas.velocity.y);
         let omega_rel = y[4] - 0.5 * zeta;
-        let s = Slip { rho, mu, d, w, omega_rel, zeta };
+        let s = Slip {
+            rho,
+            mu,
+            d,
+            w,
+            omega_rel,
+            zeta,
+        };
 
         let inv_tau_p = self.inv_tau_per_mu * mu;
         let f = drag_factor(self.drag, particle_reynolds(rho, w.norm(), d, mu));
@@ -224,10 +236,16 @@ impl<'a, L: Lift, T: Torque, S: ShearLift> Dynamics<'a, L, T, S> {
         let acc = -lam_v * w + self.inv_mass * extra + self.gravity;
 
         // J dω/dt = −8πμr³Ω f_R ⇔ dω/dt = −(f_R/τ_ω) Ω, 1/τ_ω = (10/3)/τ_p.
-        let f_r = self.torque.factor(rotational_reynolds(rho, omega_rel, d, mu));
+        let f_r = self
+            .torque
+            .factor(rotational_reynolds(rho, omega_rel, d, mu));
         let lam_w = f_r * (10.0 / 3.0) * inv_tau_p;
         let domega = -lam_w * omega_rel;
-        (StateVec::new(y[2], y[3], acc.x, acc.y, domega), lam_v, lam_w)
+        (
+            StateVec::new(y[2], y[3], acc.x, acc.y, domega),
+            lam_v,
+            lam_w,
+        )
     }
 }
 
@@ -296,9 +314,25 @@ fn pick_shear<L: Lift, T: Torque, V: DynamicsVisitor>(
 ) -> V::Output {
     let g = effects.gravity.unwrap_or_else(Vec2::zeros);
     if effects.saffman {
-        visitor.visit(&Dynamics::new(field, particle, effects.drag, lift, torque, Saffman, g))
+        visitor.visit(&Dynamics::new(
+            field,
+            particle,
+            effects.drag,
+            lift,
+            torque,
+            Saffman,
+            g,
+        ))
     } else {
-        visitor.visit(&Dynamics::new(field, particle, effects.drag, lift, torque, NoSaffman, g))
+        visitor.visit(&Dynamics::new(
+            field,
+            particle,
+            effects.drag,
+            lift,
+            torque,
+            NoSaffman,
+            g,
+        ))
     }
 }
 
@@ -339,10 +373,16 @@ impl ForceBreakdown {
 
 /// Each force and the torque for the state `y = (x, y, v_x, v_y, ω)`, from the same pure
 /// functions the composed [`Dynamics`] uses.
-pub fn forces_at(effects: &Effects, field: &dyn CarrierField, particle: ParticleProps, y: &StateVec) -> ForceBreakdown {
+pub fn forces_at(
+    effects: &Effects,
+    field: &dyn CarrierField,
+    particle: ParticleProps,
+    y: &StateVec,
+) -> ForceBreakdown {
     let p = Point2::new(y[0], y[1]);
     let gas = field.sample(&p);
-    let needs = effects.lift != LiftLaw::None || effects.torque != TorqueLaw::None || effects.saffman;
+    let needs =
+        effects.lift != LiftLaw::None || effects.torque != TorqueLaw::None || effects.saffman;
     let vorticity = needs.then(|| field.vorticity(&p));
     let zeta = vorticity.unwrap_or(0.0);
     let d = particle.diameter;
@@ -358,10 +398,26 @@ pub fn forces_at(effects: &Effects, field: &dyn CarrierField, particle: Particle
         LiftLaw::RubinowKeller => magnus::rubinow_keller_force(rho, 0.5 * d, omega_rel, &w),
         LiftLaw::OesterleBuiDinh => magnus::oesterle_bui_dinh_force(rho, mu, d, omega_rel, &w),
     };
-    let saffman = if effects.saffman { saffman::saffman_force(d, rho, mu, zeta, &w) } else { Vec2::zeros() };
+    let saffman = if effects.saffman {
+        saffman::saffman_force(d, rho, mu, zeta, &w)
+    } else {
+        Vec2::zeros()
+    };
     let gravity = gravity::gravity_force(m, &effects.gravity.unwrap_or_else(Vec2::zeros));
     let torque = spin_torque(mu, 0.5 * d, omega_rel, torque_factor(effects.torque, re_r));
-    ForceBreakdown { gas, vorticity, slip: w, omega_rel, re_p, re_r, drag, magnus, saffman, gravity, torque }
+    ForceBreakdown {
+        gas,
+        vorticity,
+        slip: w,
+        omega_rel,
+        re_p,
+        re_r,
+        drag,
+        magnus,
+        saffman,
+        gravity,
+        torque,
+    }
 }
 
 #[cfg(test)]
@@ -373,7 +429,11 @@ mod tests {
     struct Shear(f64);
     impl CarrierField for Shear {
         fn sample(&self, p: &Point2) -> GasSample {
-            GasSample { velocity: Vec2::new(self.0 * p.y, 0.0), density: 1.2, viscosity: 1.8e-5 }
+            GasSample {
+                velocity: Vec2::new(self.0 * p.y, 0.0),
+                density: 1.2,
+                viscosity: 1.8e-5,
+            }
         }
         fn vorticity(&self, _p: &Point2) -> f64 {
             -self.0
@@ -391,11 +451,21 @@ mod tests {
     fn all_effects() -> Vec<Effects> {
         let mut out = Vec::new();
         for drag in [DragLaw::Stokes, DragLaw::SchillerNaumann] {
-            for lift in [LiftLaw::None, LiftLaw::RubinowKeller, LiftLaw::OesterleBuiDinh] {
+            for lift in [
+                LiftLaw::None,
+                LiftLaw::RubinowKeller,
+                LiftLaw::OesterleBuiDinh,
+            ] {
                 for torque in [TorqueLaw::None, TorqueLaw::Stokes, TorqueLaw::Dennis] {
                     for saffman in [false, true] {
                         for gravity in [None, Some(Vec2::new(0.0, -9.81))] {
-                            out.push(Effects { drag, lift, torque, saffman, gravity });
+                            out.push(Effects {
+                                drag,
+                                lift,
+                                torque,
+                                saffman,
+                                gravity,
+                            });
                         }
                     }
                 }
@@ -406,7 +476,10 @@ mod tests {
 
     #[test]
     fn composed_rhs_equals_the_sum_of_the_separate_forces() {
-        let p = ParticleProps { diameter: 1e-4, density: 3950.0 };
+        let p = ParticleProps {
+            diameter: 1e-4,
+            density: 3950.0,
+        };
         let field = Shear(500.0);
         let y = StateVec::new(0.01, 0.02, 3.0, -1.5, 2.0e3);
         for e in all_effects() {
@@ -416,7 +489,10 @@ mod tests {
             let dom = b.torque / p.inertia();
             assert_eq!((f[0], f[1]), (y[2], y[3]));
             let scale = a.norm().max(1.0);
-            assert!((f[2] - a.x).abs() < 1e-12 * scale && (f[3] - a.y).abs() < 1e-12 * scale, "{e:?}");
+            assert!(
+                (f[2] - a.x).abs() < 1e-12 * scale && (f[3] - a.y).abs() < 1e-12 * scale,
+                "{e:?}"
+            );
             assert!((f[4] - dom).abs() < 1e-12 * dom.abs().max(1.0), "{e:?}");
             // rates: drag λ_v = f/τ_p, λ_ω = f_R/τ_ω
             let mu = 1.8e-5;
@@ -425,15 +501,22 @@ mod tests {
             let fr = torque_factor(e.torque, b.re_r);
             assert!((lam_w * p.tau_omega(mu) - fr).abs() < 1e-12 * fr.max(1.0));
             // the vorticity was queried exactly when needed
-            assert_eq!(b.vorticity.is_some(), e.lift != LiftLaw::None || e.torque != TorqueLaw::None || e.saffman);
+            assert_eq!(
+                b.vorticity.is_some(),
+                e.lift != LiftLaw::None || e.torque != TorqueLaw::None || e.saffman
+            );
         }
     }
 
     #[test]
     fn no_spin_no_magnus_in_potential_flow() {
         // physics.md: in a potential field ζ = 0, so a particle without spin feels no lift
-        let p = ParticleProps { diameter: 1e-4, density: 3950.0 };
-        let cyl = PotentialCylinder::new(Point2::origin(), 0.05, Vec2::new(200.0, 0.0), 1.2, 1.8e-5);
+        let p = ParticleProps {
+            diameter: 1e-4,
+            density: 3950.0,
+        };
+        let cyl =
+            PotentialCylinder::new(Point2::origin(), 0.05, Vec2::new(200.0, 0.0), 1.2, 1.8e-5);
         let e = Effects {
             drag: DragLaw::SchillerNaumann,
             lift: LiftLaw::OesterleBuiDinh,

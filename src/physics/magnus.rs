@@ -51,7 +51,8 @@ pub fn oesterle_bui_dinh_force(rho: f64, mu: f64, d: f64, omega_rel: f64, w: &Ve
     let om_abs = omega_rel.abs();
     let re_p = rho * w_abs * d / mu;
     let re_r = rho * om_abs * d * d / mu;
-    let e = (-0.05684 * re_r.powf(0.4) * re_p.powf(0.3)).exp();
+    // Re_r^0.4 Re_p^0.3 with one exp instead of two powf (ln 0 = −∞ gives 0 as it should)
+    let e = (-0.05684 * (0.4 * re_r.ln() + 0.3 * re_p.ln()).exp()).exp();
     let cl_w = 0.45 * w_abs + (om_abs * d - 0.45 * w_abs) * e;
     let r = 0.5 * d;
     0.5 * rho * std::f64::consts::PI * r * r * cl_w * sgn(omega_rel) * z_cross(w)
@@ -90,7 +91,10 @@ mod tests {
             let omega = gamma * w.norm() / (0.5 * D);
             let ob = oesterle_bui_dinh_force(RHO, MU, D, omega, &w);
             let rk = rubinow_keller_force(RHO, 0.5 * D, omega, &w);
-            assert!((ob - rk).norm() < 1e-3 * rk.norm(), "Γ = {gamma}: {ob} vs {rk}");
+            assert!(
+                (ob - rk).norm() < 1e-3 * rk.norm(),
+                "Γ = {gamma}: {ob} vs {rk}"
+            );
         }
     }
 
@@ -109,14 +113,20 @@ mod tests {
         let re_r = RHO * omega.abs() * D * D / MU;
         let cl = oesterle_bui_dinh_cl(re_r, re_p);
         let r = 0.5 * D;
-        let expect = 0.5 * RHO * std::f64::consts::PI * r * r * cl * w.norm() * -1.0 * z_cross(&w);
+        let sgn_omega = -1.0; // omega < 0
+        let expect =
+            0.5 * RHO * std::f64::consts::PI * r * r * cl * w.norm() * sgn_omega * z_cross(&w);
         let got = oesterle_bui_dinh_force(RHO, MU, D, omega, &w);
         assert!((got - expect).norm() < 1e-12 * expect.norm());
     }
 
     #[test]
     fn no_nan_when_slip_or_spin_vanish() {
-        for (om, w) in [(0.0, Vec2::new(1.0, 0.0)), (100.0, Vec2::zeros()), (0.0, Vec2::zeros())] {
+        for (om, w) in [
+            (0.0, Vec2::new(1.0, 0.0)),
+            (100.0, Vec2::zeros()),
+            (0.0, Vec2::zeros()),
+        ] {
             let f = oesterle_bui_dinh_force(RHO, MU, D, om, &w);
             assert_eq!(f, Vec2::zeros());
             let g = rubinow_keller_force(RHO, 0.5 * D, om, &w);

@@ -50,6 +50,7 @@ pub mod saffman;
 pub mod torque;
 
 pub use dynamics::{
-    DennisTorque, DynamicsVisitor, Dynamics, ForceBreakdown, Lift, NoLift, NoSaffman, NoTorque, OesterleBuiDinh,
-    RubinowKeller, Saffman, ShearLift, Slip, StokesTorque, Torque, forces_at, with_dynamics,
+    DennisTorque, Dynamics, DynamicsVisitor, ForceBreakdown, Lift, NoLift, NoSaffman, NoTorque,
+    OesterleBuiDinh, RubinowKeller, Saffman, ShearLift, Slip, StokesTorque, Torque, forces_at,
+    with_dynamics,
 };

@@ -43,6 +43,9 @@ mod tests {
         assert!((f.norm() - expect).abs() < 1e-12 * expect);
         let a = d / 2.0;
         assert!((6.46 * mu * a * a * wv * (g * rho / mu).sqrt() / expect - 1.0).abs() < 1e-3);
-        assert_eq!(saffman_force(d, rho, mu, 0.0, &Vec2::new(1.0, 1.0)), Vec2::zeros());
+        assert_eq!(
+            saffman_force(d, rho, mu, 0.0, &Vec2::new(1.0, 1.0)),
+            Vec2::zeros()
+        );
     }
 }

@@ -12,9 +12,9 @@ pub fn rotational_reynolds(rho: f64, omega_rel: f64, d: f64, mu: f64) -> f64 {
 
 /// Torque factor `f_R = C_R Re_r/(64π)` (dimensionless; 1 is the Stokes torque `−8πμr³Ω`).
 ///
-/// - [`TorqueLaw::None`]: 0 (no torque).
-/// - [`TorqueLaw::Stokes`]: 1.
-/// - [`TorqueLaw::Dennis`] (Dennis, Singh & Ingham 1980): see [`dennis`].
+/// - [`TorqueLaw::None`] gives 0 (no torque).
+/// - [`TorqueLaw::Stokes`] gives 1.
+/// - [`TorqueLaw::Dennis`] (Dennis, Singh & Ingham 1980) gives [`dennis`].
 #[inline]
 pub fn torque_factor(law: TorqueLaw, re_r: f64) -> f64 {
     match law {
@@ -32,7 +32,11 @@ pub fn torque_factor(law: TorqueLaw, re_r: f64) -> f64 {
 /// `(12.9·√32 + 128.4)/(64π) = 1.001548`, a jump of +0.155 % in f_R.
 #[inline]
 pub fn dennis(re_r: f64) -> f64 {
-    if re_r <= 32.0 { 1.0 } else { (12.9 * re_r.sqrt() + 128.4) / (64.0 * std::f64::consts::PI) }
+    if re_r <= 32.0 {
+        1.0
+    } else {
+        (12.9 * re_r.sqrt() + 128.4) / (64.0 * std::f64::consts::PI)
+    }
 }
 
 /// Spin drag torque `T = −8π μ r³ Ω f_R` (N m), for viscosity `mu` (Pa s), radius `r` (m),
@@ -69,7 +73,10 @@ mod tests {
     #[test]
     fn stokes_torque_relaxes_spin_with_tau_omega() {
         // J dω/dt = −8πμr³ω ⇒ dω/dt = −ω/τ_ω with τ_ω = ρ_p d²/(60μ)
-        let p = ParticleProps { diameter: 1e-4, density: 3950.0 };
+        let p = ParticleProps {
+            diameter: 1e-4,
+            density: 3950.0,
+        };
         let mu = 1.8e-5;
         let rate = spin_torque(mu, p.radius(), 1.0, 1.0) / p.inertia();
         assert!((rate * p.tau_omega(mu) + 1.0).abs() < 1e-12);
