@@ -23,7 +23,7 @@
 //! | [`integrate`] | Euler, RK4, Dormand–Prince 5(4), exponential (ETD2) integrators with dense output |
 //! | [`walls`] | bodies as parry2d shapes, a BVH, and the first contact of the particle disc on a curved step |
 //! | [`inject`] | the particles the injectors release, each with its own random stream |
-| [`world`] | everything a tracked particle needs, built once from a [`scene::Scene`] |
+//! | [`world`] | everything a tracked particle needs, built once from a [`scene::Scene`] |
 //! | [`track`] | the loop for one particle: step, contact, impact, restart; ends with a [`track::Fate`] |
 //! | [`record`] | consumers of tracker results: HDF5 writers, concentration grid, run summary |
 //! | [`run`] | the parallel, deterministic run of a whole scene |

@@ -4,10 +4,7 @@
 
 use std::sync::Arc;
 
-use crate::carrier::CarrierField;
-use crate::carrier::potential_cylinder::PotentialCylinder;
-use crate::carrier::stagnation::Stagnation;
-use crate::carrier::uniform::Uniform;
+use crate::carrier::{CarrierField, PotentialCylinder, Stagnation, Uniform};
 use crate::impact::{ImpactModel, Material};
 use crate::inject::Injection;
 use crate::integrate::IntegratorKind;
@@ -100,13 +97,7 @@ fn build_carrier(scene: &Scene) -> Result<Arc<dyn CarrierField>, String> {
             density: g.density,
             viscosity: g.viscosity,
         }),
-        CarrierSpec::Stagnation { origin, normal, strain_rate } => Arc::new(Stagnation {
-            origin: *origin,
-            normal: *normal,
-            strain_rate: *strain_rate,
-            density: g.density,
-            viscosity: g.viscosity,
-        }),
+        CarrierSpec::Stagnation { origin, normal, strain_rate } => Arc::new(Stagnation::new(*origin, *normal, *strain_rate, g.density, g.viscosity)),
         CarrierSpec::Grid { path, .. } => {
             return Err(format!("gridded carrier fields ({}) are not supported by this build yet", path.display()));
         }
