@@ -1,7 +1,29 @@
 //! Bodies as parry2d shapes, a BVH over them, and the contact query: when, where and with
 //! which normal the particle's disc first touches a body on the curved path of a step.
+//!
+//! Stages, each a module you can read alone:
+//!
+//! | module | stage |
+//! |---|---|
+//! | [`bodies`] | validation of a [`BodyDef`] and its world-frame geometry (parry `Polyline` boundary, signed distance, outline) |
+//! | [`sweep`] | closed-form first-entry times of a point moving on a straight chord into a disc or a capsule (segment ⊕ disc) |
+//! | [`broad`] | the broad phase: a parry [`Bvh`](parry2d_f64::partitioning::Bvh) over the bodies' AABBs and a fixed-size candidate list |
+//! | [`path`] | [`PathSegment`] and the deviation bound of a curve from its chord |
+//! | [`contact`] | [`Walls::first_contact`]: branch-and-bound over sub-chords, then a bracketed root on the true curve |
+//! | [`proximity`] | [`Walls::nearest`]: the nearest surface and its signed distance |
 
-use crate::state::Point2;
+pub mod bodies;
+pub mod broad;
+pub mod contact;
+pub mod path;
+pub mod proximity;
+pub mod sweep;
+
+use crate::state::{Point2, Vec2};
+use parry2d_f64::bounding_volume::Aabb;
+
+pub use bodies::WallsError;
+pub use path::{ConstantAccelerationPath, LinearPath, PathSegment};
 
 /// A body's shape in its own frame (m). The body frame is placed by [`BodyDef::position`]
 /// and [`BodyDef::rotation`].
@@ -27,4 +49,87 @@ pub struct BodyDef {
     pub position: Point2,
     /// Rotation of the body frame, counter-clockwise (rad).
     pub rotation: f64,
+}
+
+/// The first touch of the particle's disc with a body during a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Step parameter θ ∈ [0, 1] of the contact (time = t₀ + θ·duration).
+    pub theta: f64,
+    /// Index of the body touched (order of the slice given to [`Walls::new`]).
+    pub body: usize,
+    /// Contact point on the wall surface (m).
+    pub point: Point2,
+    /// Unit normal at the contact, out of the wall, towards the particle centre.
+    pub normal: Vec2,
+    /// Centre position at contact (m); its distance to the body is the radius within `tol`.
+    pub centre: Point2,
+}
+
+/// The nearest body surface to a point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Proximity {
+    /// Index of the body.
+    pub body: usize,
+    /// Signed distance from the point to the body surface (m), negative inside a solid body.
+    pub distance: f64,
+    /// Nearest point on the body surface (m).
+    pub point: Point2,
+    /// Unit normal of the surface at `point`, out of the body (for an open polyline: towards the
+    /// query point).
+    pub normal: Vec2,
+}
+
+/// All bodies of a scene, in world coordinates, with a BVH over them.
+#[derive(Clone, Debug)]
+pub struct Walls {
+    bodies: Vec<bodies::Body>,
+    broad: broad::BroadPhase,
+}
+
+impl Walls {
+    /// Validates and places the bodies and builds the BVH. Errors name the body index.
+    pub fn new(defs: &[BodyDef]) -> Result<Self, WallsError> {
+        let bodies = defs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| bodies::Body::new(i, d))
+            .collect::<Result<Vec<_>, _>>()?;
+        let broad = broad::BroadPhase::new(bodies.iter().map(|b| b.aabb));
+        Ok(Self { bodies, broad })
+    }
+
+    /// Number of bodies.
+    pub fn len(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Whether there are no bodies.
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
+    }
+
+    /// The placed body `i` (world-frame geometry), if any.
+    pub fn body(&self, i: usize) -> Option<&bodies::Body> {
+        self.bodies.get(i)
+    }
+
+    /// Axis-aligned bounds `(min, max)` of all bodies (m); `None` without bodies.
+    pub fn aabb(&self) -> Option<(Point2, Point2)> {
+        let mut it = self.bodies.iter();
+        let first = it.next()?.aabb;
+        let all = it.fold(first, |acc: Aabb, b| merged(&acc, &b.aabb));
+        Some((all.mins, all.maxs))
+    }
+
+    /// A closed outline of body `i` for plotting (first point repeated at the end); the vertex
+    /// list of an open polyline. Circles get `segments_per_circle` (at least 3) segments.
+    /// Empty for an index out of range.
+    pub fn body_outline(&self, i: usize, segments_per_circle: usize) -> Vec<Point2> {
+        self.bodies.get(i).map(|b| b.outline(segments_per_circle)).unwrap_or_default()
+    }
+}
+
+fn merged(a: &Aabb, b: &Aabb) -> Aabb {
+    Aabb::new(a.mins.inf(&b.mins), a.maxs.sup(&b.maxs))
 }

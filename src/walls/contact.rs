@@ -1,0 +1,338 @@
+//! [`Walls::first_contact`]: the first touch of the particle's disc with a body on the curved
+//! path of a step.
+//!
+//! # Algorithm
+//!
+//! Notation: x(θ) the path, r the particle radius, g(θ) = min over bodies of the signed
+//! distance from x(θ) to the body surface, minus r (touching: g = 0). τ is the tolerance (m),
+//! r₋ = max(r − τ/2, 0) a slightly smaller "detection" radius and η = τ/4.
+//!
+//! 1. **Broad phase.** The whole path lies within δ₀ of its chord, δ₀ from
+//!    [`chord_deviation_bound`]; the chord's AABB loosened by δ₀ + r + τ is sent down the BVH
+//!    and the bodies met (at most [`MAX_CANDIDATES`](super::broad::MAX_CANDIDATES), else the BVH is asked again per
+//!    sub-chord) are the candidates.
+//! 2. **Branch and bound over sub-chords** (depth-first, left first, fixed-size stack). For an
+//!    interval [a, b] with chord ℓ and deviation bound δ: the point on ℓ is swept in closed form
+//!    ([`super::sweep`]) against every candidate inflated by r₋ + δ. No entry ⇒ the curve keeps
+//!    g > −τ/2 on [a, b], the interval is dropped. Entry at s₀ ⇒ nothing happens before
+//!    a + s₀(b − a), so the interval shrinks to start there, and is halved. Because δ falls like
+//!    (b − a)², a handful of levels bring δ ≤ η.
+//! 3. **Exact chord stage** (δ ≤ η). The chord is swept at radius r₋ with the exact
+//!    start rule (an overlapping start counts only when moving deeper). Entry at θ_c ⇒
+//!    g(θ_c) ≤ r₋ + η − r < 0 and g > −3τ/4 on [a, θ_c): a sign change is bracketed.
+//! 4. **Root on the true curve.** Illinois (regula falsi with the Illinois modification) on
+//!    g(x(θ)) over [θ_lo, θ_c], θ_lo from the chord swept at r + η (g ≥ 0 there), until
+//!    |g| ≤ τ/8.
+//!
+//! # Guarantee
+//!
+//! With the deviation bound valid (always for paths that are polynomials of degree ≤ 4 in θ;
+//! asymptotically for other smooth paths) and up to floating-point rounding of positions:
+//! a returned contact has |distance(centre, body) − r| ≤ τ (in practice ≤ τ/8) and no earlier
+//! θ in the step has distance < r − τ to any body; `None` means the disc never comes closer
+//! than r − τ to any body during the step. A disc that starts touching (|g(0)| ≤ τ/2) and moves
+//! away is not a contact; one sliding along a wall at distance ≥ r − τ/2 is not a contact. A
+//! disc that starts overlapping by more than τ/2 is a contact at θ = 0 only if it moves deeper.
+//!
+//! Why not parry's GJK shape cast: the cast of a ball against a segment or a circle has a
+//! closed form, exact to rounding and with start-in-contact semantics under our control
+//! (distance to a convex set is convex along a line), where the iterative cast carries its own
+//! tolerance (~1e-7 relative) that is far above the tracker's τ ≈ 1e-6 r.
+
+use super::broad::Candidates;
+use super::path::{PathSegment, chord_deviation_bound};
+use super::bodies::Feature;
+use super::sweep::Sweep;
+use super::{Contact, Walls};
+use crate::state::{Point2, Vec2};
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
+
+/// Deepest subdivision of the step (θ resolution 2⁻⁴⁸ ≈ 3.6e-15).
+const MAX_DEPTH: u32 = 48;
+/// Depth-first stack: at most one pending right sibling per level.
+const STACK: usize = MAX_DEPTH as usize + 4;
+/// Most solid polygons that may contain the start point and be excluded (particle leaving).
+const MAX_EXCLUDED: usize = 8;
+/// Illinois iterations before giving up on |g| ≤ τ/8 (the bracket end with g < 0 is returned).
+const MAX_ROOT_ITERATIONS: usize = 100;
+
+/// A sub-interval [a, b] of the step with its end positions and dx/dθ.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    a: f64,
+    b: f64,
+    pa: Point2,
+    pb: Point2,
+    da: Vec2,
+    db: Vec2,
+    depth: u32,
+}
+
+/// The bodies taking part in one query: candidates from the broad phase minus excluded ones.
+struct Scope<'w> {
+    walls: &'w Walls,
+    cands: Candidates,
+    excluded: [u32; MAX_EXCLUDED],
+    n_excluded: usize,
+}
+
+impl Scope<'_> {
+    #[inline]
+    fn for_each(&self, aabb: &Aabb, mut f: impl FnMut(usize)) {
+        let mut visit = |i: usize| {
+            if !self.excluded[..self.n_excluded].contains(&(i as u32)) {
+                f(i)
+            }
+        };
+        if self.cands.overflow {
+            self.walls.broad.for_each(aabb, visit);
+        } else {
+            for &i in self.cands.as_slice() {
+                if self.walls.bodies[i as usize].meets(aabb) {
+                    visit(i as usize);
+                }
+            }
+        }
+    }
+
+    /// Earliest (s, body, feature) at which the point p₀ + s·d comes within `rad` of a body.
+    fn sweep(
+        &self,
+        p0: &Point2,
+        d: &Vec2,
+        rad: f64,
+        conservative: bool,
+    ) -> Option<(f64, usize, u32)> {
+        let bx = chord_box(p0, d, rad);
+        let mut best: Option<(f64, usize, u32)> = None;
+        self.for_each(&bx, |i| {
+            if let Some((s, k)) = self.walls.bodies[i].sweep(p0, d, rad, conservative, &bx) {
+                if best.is_none_or(|(b, _, _)| s < b) {
+                    best = Some((s, i, k));
+                }
+            }
+        });
+        best
+    }
+}
+
+/// AABB of the chord p₀ → p₀ + d loosened by `rad`.
+#[inline]
+fn chord_box(p0: &Point2, d: &Vec2, rad: f64) -> Aabb {
+    let p1 = p0 + d;
+    Aabb::new(p0.inf(&p1), p0.sup(&p1)).loosened(rad)
+}
+
+#[inline]
+fn finite(p: &Point2) -> bool {
+    p.x.is_finite() && p.y.is_finite()
+}
+
+impl Walls {
+    /// First θ ∈ [0, 1] at which the disc of radius `radius` (m) following `path` touches a
+    /// body while approaching it, to within `tol` (m; the tracker passes ~1e-6·radius).
+    ///
+    /// Guarantee (see the [module docs](self)): at the returned θ,
+    /// |distance(centre, body) − radius| ≤ `tol`, and no earlier θ in the step has distance
+    /// < radius − `tol`; `None` means the disc stays farther than radius − `tol` from every
+    /// body. A disc that starts touching and moves away (or slides along) is not a contact.
+    /// The normal comes from the closest feature (edge or vertex) and points from the contact
+    /// point to the centre. `tol` is raised to 64 ulp of the coordinates if smaller. Returns
+    /// `None` for a non-finite path, radius or duration, or a negative radius.
+    pub fn first_contact(&self, path: &impl PathSegment, radius: f64, tol: f64) -> Option<Contact> {
+        let dur = path.duration();
+        let p0 = path.position(0.0);
+        let p1 = path.position(1.0);
+        let d0 = path.velocity(0.0) * dur;
+        let d1 = path.velocity(1.0) * dur;
+        let pm = path.position(0.5);
+        if self.is_empty()
+            || !(radius >= 0.0 && radius.is_finite() && dur.is_finite())
+            || ![p0, p1, pm, Point2::from(d0), Point2::from(d1)].iter().all(finite)
+        {
+            return None;
+        }
+        let scale = p0.coords.amax().max(p1.coords.amax()).max(radius).max(f64::MIN_POSITIVE);
+        let floor = 64.0 * f64::EPSILON * scale;
+        let tol = if tol.is_finite() { tol.max(floor) } else { floor };
+        let eta = 0.25 * tol;
+        let r_in = (radius - 0.5 * tol).max(0.0);
+
+        // 1. Broad phase over the whole step.
+        let dev0 = chord_deviation_bound(1.0, &p0, &p1, &d0, &d1, &pm);
+        if !dev0.is_finite() {
+            return None;
+        }
+        let step_box = chord_box(&p0, &(p1 - p0), dev0 + radius + tol);
+        let cands = self.broad.candidates(&step_box);
+        if !cands.overflow && cands.as_slice().is_empty() {
+            return None;
+        }
+        let mut scope = Scope { walls: self, cands, excluded: [0; MAX_EXCLUDED], n_excluded: 0 };
+
+        // A start inside a solid polygon: a contact now if moving deeper, else that body is
+        // ignored (its boundary would otherwise be "hit" from inside on the way out).
+        // (Circles need no such care: the disc sweep sees an inside start as an overlap.)
+        let start_box = Aabb::new(p0, p0);
+        let mut at_start: Option<Contact> = None;
+        let mut excluded = [0u32; MAX_EXCLUDED];
+        let mut n_excluded = 0;
+        scope.for_each(&start_box, |i| {
+            let b = &self.bodies[i];
+            if at_start.is_some() || !b.is_solid() || matches!(b.geometry, super::bodies::Geometry::Circle { .. }) {
+                return;
+            }
+            let pr = b.project(&p0);
+            if pr.distance < 0.0 {
+                if d0.dot(&pr.normal) < 0.0 {
+                    at_start =
+                        Some(Contact { theta: 0.0, body: i, point: pr.point, normal: pr.normal, centre: p0 });
+                } else if n_excluded < MAX_EXCLUDED {
+                    excluded[n_excluded] = i as u32;
+                    n_excluded += 1;
+                }
+            }
+        });
+        if at_start.is_some() {
+            return at_start;
+        }
+        scope.excluded = excluded;
+        scope.n_excluded = n_excluded;
+
+        // 2.–3. Branch and bound over sub-chords.
+        let mut stack = [Node { a: 0.0, b: 1.0, pa: p0, pb: p1, da: d0, db: d1, depth: 0 }; STACK];
+        let mut top = 1usize;
+        while top > 0 {
+            top -= 1;
+            let n = stack[top];
+            let h = n.b - n.a;
+            let chord = n.pb - n.pa;
+            let m = 0.5 * (n.a + n.b);
+            let pm = if n.depth == 0 { pm } else { path.position(m) };
+            let dev = chord_deviation_bound(h, &n.pa, &n.pb, &n.da, &n.db, &pm);
+            let exact = dev <= eta
+                || n.depth >= MAX_DEPTH
+                || top + 2 > STACK
+                || h <= 4.0 * f64::EPSILON
+                || !dev.is_finite();
+            if exact {
+                if let Some((s, body, k)) = scope.sweep(&n.pa, &chord, r_in, false) {
+                    let theta_c = n.a + s * h;
+                    return Some(self.refine(path, &n, theta_c, body, k, radius, tol));
+                }
+                continue;
+            }
+            let Some((s0, _, _)) = scope.sweep(&n.pa, &chord, r_in + dev, true) else {
+                continue;
+            };
+            let a2 = n.a + s0 * h;
+            let (pa2, da2) =
+                if s0 > 0.0 { (path.position(a2), path.velocity(a2) * dur) } else { (n.pa, n.da) };
+            if !finite(&pa2) || !finite(&Point2::from(da2)) {
+                return None;
+            }
+            let depth = n.depth + 1;
+            if a2 >= m {
+                stack[top] = Node { a: a2, pa: pa2, da: da2, depth, ..n };
+                top += 1;
+            } else {
+                let dm = path.velocity(m) * dur;
+                stack[top] = Node { a: m, pa: pm, da: dm, depth, ..n };
+                stack[top + 1] = Node { a: a2, b: m, pa: pa2, pb: pm, da: da2, db: dm, depth };
+                top += 2;
+            }
+        }
+        None
+    }
+
+    /// Step 4: the root of g on the true curve in [θ_lo, θ_c], g the gap to the feature `k`
+    /// of `body` that the chord hit (see the module docs).
+    #[allow(clippy::too_many_arguments)]
+    fn refine(
+        &self,
+        path: &impl PathSegment,
+        n: &Node,
+        theta_c: f64,
+        body: usize,
+        k: u32,
+        radius: f64,
+        tol: f64,
+    ) -> Contact {
+        let feature = self.bodies[body].feature(k);
+        let eval = |theta: f64| {
+            let x = path.position(theta);
+            (feature.project(&x).distance - radius, x)
+        };
+        let contact = |theta: f64, x: Point2| {
+            let pr = feature.project(&x);
+            let mut normal = pr.normal;
+            if let Feature::Segment { outward: None, .. } = feature {
+                if pr.distance == 0.0 && normal.dot(&path.velocity(theta)) > 0.0 {
+                    normal = -normal;
+                }
+            }
+            Contact { theta, body, point: pr.point, normal, centre: x }
+        };
+        let hi = eval(theta_c);
+        if !(hi.0 <= 0.0) {
+            // Only if the deviation bound failed: keep the chord's answer.
+            return contact(theta_c, hi.1);
+        }
+        // θ_lo: where the chord enters the feature inflated by r + η (g ≥ 0 there).
+        let h = n.b - n.a;
+        let mut lo_t = n.a;
+        if let Sweep::Enter(s) = feature.sweep(&n.pa, &(n.pb - n.pa), radius + 0.25 * tol) {
+            let t = n.a + s * h;
+            if t < theta_c {
+                lo_t = t;
+            }
+        }
+        let mut lo = eval(lo_t);
+        if lo.0 < 0.0 && lo_t > n.a {
+            lo_t = n.a;
+            lo = eval(lo_t);
+        }
+        if !(lo.0 > 0.0) {
+            // Already within (−3τ/4, 0] at the interval start: that is the first touch.
+            return contact(lo_t, lo.1);
+        }
+        let (mut a, mut ga) = (lo_t, lo.0);
+        let (mut b, mut gb) = (theta_c, hi.0);
+        let mut best = (b, hi.1);
+        let mut side = 0i8;
+        for _ in 0..MAX_ROOT_ITERATIONS {
+            if b - a <= 2.0 * f64::EPSILON * b.abs().max(f64::MIN_POSITIVE) {
+                break;
+            }
+            let mut t = (a * gb - b * ga) / (gb - ga);
+            if !(t > a && t < b) {
+                t = 0.5 * (a + b);
+            }
+            let (g, x) = eval(t);
+            if !g.is_finite() {
+                break;
+            }
+            if g.abs() <= 0.125 * tol {
+                best = (t, x);
+                break;
+            }
+            if g > 0.0 {
+                a = t;
+                ga = g;
+                if side == 1 {
+                    gb *= 0.5;
+                }
+                side = 1;
+            } else {
+                b = t;
+                gb = g;
+                best = (t, x);
+                if side == -1 {
+                    ga *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        contact(best.0, best.1)
+    }
+}

@@ -1,0 +1,154 @@
+//! The path of a particle centre over one step, and how far it can stray from a chord.
+
+use crate::state::{Point2, Vec2};
+
+/// A path of a particle centre over one integration step, θ ∈ [0, 1] ↦ position; `velocity` is
+/// d(position)/dt (m/s) and `duration` the step length (s), so d(position)/dθ = duration·velocity.
+///
+/// The contact query is exact (to its tolerance) for paths that are polynomials of degree ≤ 4
+/// in θ — the dense outputs of Euler, RK4 (cubic Hermite) and Dormand–Prince 5(4) (quartic) —
+/// and asymptotically exact for any smooth path (see [`chord_deviation_bound`]).
+pub trait PathSegment {
+    /// Centre position at θ (m).
+    fn position(&self, theta: f64) -> Point2;
+    /// Centre velocity d(position)/dt at θ (m/s).
+    fn velocity(&self, theta: f64) -> Vec2;
+    /// Step length (s).
+    fn duration(&self) -> f64;
+}
+
+/// Straight motion at constant velocity: x(θ) = x₀ + θ·T·v.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearPath {
+    /// Position at θ = 0 (m).
+    pub start: Point2,
+    /// Constant velocity (m/s).
+    pub velocity: Vec2,
+    /// Step length T (s).
+    pub duration: f64,
+}
+
+impl PathSegment for LinearPath {
+    fn position(&self, theta: f64) -> Point2 {
+        self.start + self.velocity * (theta * self.duration)
+    }
+    fn velocity(&self, _theta: f64) -> Vec2 {
+        self.velocity
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+}
+
+/// Motion at constant acceleration: x(θ) = x₀ + v₀ t + a t²/2 with t = θ·T.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConstantAccelerationPath {
+    /// Position at θ = 0 (m).
+    pub start: Point2,
+    /// Velocity at θ = 0 (m/s).
+    pub velocity: Vec2,
+    /// Constant acceleration (m/s²).
+    pub acceleration: Vec2,
+    /// Step length T (s).
+    pub duration: f64,
+}
+
+impl PathSegment for ConstantAccelerationPath {
+    fn position(&self, theta: f64) -> Point2 {
+        let t = theta * self.duration;
+        self.start + self.velocity * t + self.acceleration * (0.5 * t * t)
+    }
+    fn velocity(&self, theta: f64) -> Vec2 {
+        self.velocity + self.acceleration * (theta * self.duration)
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+}
+
+/// Safety factor on [`chord_deviation_bound`] for paths that are not polynomials of degree ≤ 4.
+const DEVIATION_SAFETY: f64 = 1.5;
+
+/// A bound on max over θ ∈ [a, b] of |x(θ) − ℓ(θ)| (m), where ℓ is the chord from x(a) to x(b)
+/// traversed linearly in θ, from the end positions, the end derivatives `da = dx/dθ(a)`,
+/// `db = dx/dθ(b)` and the midpoint position `xm = x((a+b)/2)`.
+///
+/// With s = (θ − a)/h, h = b − a, the error e(s) = x − ℓ vanishes at s = 0 and 1, so for a
+/// polynomial x of degree ≤ 4, e(s) = s(1 − s) q(s) with q quadratic; q(0) = h·da − Δ,
+/// q(1) = −(h·db − Δ), q(½) = 4 e(½), Δ = x(b) − x(a). Quadratic interpolation on {0, ½, 1} has
+/// Lebesgue constant 5/4 and s(1 − s) ≤ 1/4, hence
+/// |e| ≤ (5/16)·max(|h·da − Δ|, |h·db − Δ|, 4|e(½)|), exact as a bound for degree ≤ 4.
+/// For other smooth paths the neglected terms are O(h⁵), covered by a safety factor of 1.5.
+#[inline]
+pub fn chord_deviation_bound(
+    h: f64,
+    xa: &Point2,
+    xb: &Point2,
+    da: &Vec2,
+    db: &Vec2,
+    xm: &Point2,
+) -> f64 {
+    let delta = xb - xa;
+    let qa = (da * h - delta).norm();
+    let qb = (db * h - delta).norm();
+    let em = (xm - xa - delta * 0.5).norm();
+    DEVIATION_SAFETY * (5.0 / 16.0) * qa.max(qb).max(4.0 * em)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// For a parabola x = x₀ + v t + a t²/2 the largest deviation from the chord over a step
+    /// of length T is |a⊥| T²/8 (at the middle). The bound must cover it and be within the
+    /// safety factor times 5/4 of it.
+    #[test]
+    fn deviation_bound_covers_parabola() {
+        let p = ConstantAccelerationPath {
+            start: Point2::new(0.1, -0.2),
+            velocity: Vec2::new(3.0, 1.0),
+            acceleration: Vec2::new(0.0, -9.81),
+            duration: 0.5,
+        };
+        let t = p.duration;
+        let b = chord_deviation_bound(
+            1.0,
+            &p.position(0.0),
+            &p.position(1.0),
+            &(p.velocity(0.0) * t),
+            &(p.velocity(1.0) * t),
+            &p.position(0.5),
+        );
+        let exact = 9.81 * t * t / 8.0;
+        assert!(b >= exact, "bound {b} < exact {exact}");
+        assert!(b <= 1.5 * 1.25 * 2.0 * exact);
+    }
+
+    /// An S-shaped cubic has zero midpoint deviation; the tangent terms must still bound it.
+    /// e(s) = s(1−s)(1−2s)·c has max |e| = c/(6√3) at s = ½ ± 1/(2√3).
+    #[test]
+    fn deviation_bound_covers_s_curve() {
+        struct S;
+        impl PathSegment for S {
+            fn position(&self, s: f64) -> Point2 {
+                Point2::new(s, s * (1.0 - s) * (1.0 - 2.0 * s))
+            }
+            fn velocity(&self, s: f64) -> Vec2 {
+                Vec2::new(1.0, 1.0 - 6.0 * s + 6.0 * s * s)
+            }
+            fn duration(&self) -> f64 {
+                1.0
+            }
+        }
+        let b = chord_deviation_bound(
+            1.0,
+            &S.position(0.0),
+            &S.position(1.0),
+            &S.velocity(0.0),
+            &S.velocity(1.0),
+            &S.position(0.5),
+        );
+        let exact = 1.0 / (6.0 * 3f64.sqrt());
+        assert!(b >= exact && b < 5.0 * exact, "{b} vs {exact}");
+    }
+}
