@@ -5,9 +5,34 @@ use ricochet::state::{Point2, Vec2};
 use ricochet::walls::{
     BodyDef, ConstantAccelerationPath, LinearPath, PathSegment, Shape, Walls, WallsError,
 };
+use std::hint::black_box;
+
+/// Counts heap allocations made by the current thread (to check the hot path allocates nothing).
+struct CountingAlloc;
+
+thread_local! {
+    static ALLOCS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
 
 fn body(shape: Shape, x: f64, y: f64, rotation: f64) -> BodyDef {
-    BodyDef { shape, position: Point2::new(x, y), rotation }
+    BodyDef {
+        shape,
+        position: Point2::new(x, y),
+        rotation,
+    }
 }
 
 fn p(x: f64, y: f64) -> Point2 {
@@ -21,15 +46,33 @@ fn close(a: f64, b: f64, eps: f64) -> bool {
 #[test]
 fn straight_line_into_rectangle_face_hits_at_gap_minus_radius_over_speed() {
     // Face x = −0.1 of a 0.2 × 0.1 rectangle; centre starts at x = −1, 10 m/s along +x.
-    let w = Walls::new(&[body(Shape::Rectangle { width: 0.2, height: 0.1 }, 0.0, 0.0, 0.0)]).unwrap();
+    let w = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 0.2,
+            height: 0.1,
+        },
+        0.0,
+        0.0,
+        0.0,
+    )])
+    .unwrap();
     let r = 1e-3;
     let tol = 1e-6 * r;
-    let path = LinearPath { start: p(-1.0, 0.01), velocity: Vec2::new(10.0, 0.0), duration: 0.2 };
+    let path = LinearPath {
+        start: p(-1.0, 0.01),
+        velocity: Vec2::new(10.0, 0.0),
+        duration: 0.2,
+    };
     let c = w.first_contact(&path, r, tol).expect("hit");
     let gap = 0.9;
     let t = (gap - r) / 10.0;
     // |Δt|·|v_n| is the centre's error along the normal.
-    assert!(close(c.theta * 0.2, t, tol / 10.0), "{} vs {}", c.theta * 0.2, t);
+    assert!(
+        close(c.theta * 0.2, t, tol / 10.0),
+        "{} vs {}",
+        c.theta * 0.2,
+        t
+    );
     assert!(close(c.centre.x, -0.1 - r, tol) && c.centre.y == 0.01);
     assert!(close(c.point.x, -0.1, 1e-15) && close(c.point.y, 0.01, 1e-15));
     assert!(close(c.normal.x, -1.0, 1e-12) && close(c.normal.y, 0.0, 1e-12));
@@ -50,10 +93,18 @@ fn straight_line_into_circle_hits_at_quadratic_root() {
     let cc = wx * wx + wy * wy - (big_r + r) * (big_r + r);
     let t = (-b - (b * b - 4.0 * a * cc).sqrt()) / (2.0 * a);
     assert!(t > 0.0 && t < dur);
-    let path = LinearPath { start: p(x0, y0), velocity: Vec2::new(vx, vy), duration: dur };
+    let path = LinearPath {
+        start: p(x0, y0),
+        velocity: Vec2::new(vx, vy),
+        duration: dur,
+    };
     let c = w.first_contact(&path, r, tol).expect("hit");
     let centre = p(x0 + vx * t, y0 + vy * t);
-    assert!((c.centre - centre).norm() <= 10.0 * tol, "{:?} vs {centre:?}", c.centre);
+    assert!(
+        (c.centre - centre).norm() <= 10.0 * tol,
+        "{:?} vs {centre:?}",
+        c.centre
+    );
     let n = (centre - p(cx, cy)) / (big_r + r);
     assert!((c.normal - n).norm() < 1e-6);
     assert!((c.point - (p(cx, cy) + n * big_r)).norm() < 10.0 * tol);
@@ -64,7 +115,16 @@ fn straight_line_into_circle_hits_at_quadratic_root() {
 fn parabolic_path_contact_is_the_quadratic_root_not_the_chord() {
     // Floor y = 0 (top face of a wide rectangle). y(t) = y0 + v t − g t²/2 reaches r at
     // t = (v + √(v² + 2g(y0 − r)))/g with v = −0.5 (downwards); x(t) = u t.
-    let w = Walls::new(&[body(Shape::Rectangle { width: 4.0, height: 0.1 }, 0.0, -0.05, 0.0)]).unwrap();
+    let w = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 4.0,
+            height: 0.1,
+        },
+        0.0,
+        -0.05,
+        0.0,
+    )])
+    .unwrap();
     let r = 1e-3;
     let tol = 1e-6 * r;
     let (y0, u, v, g, dur) = (0.1, 1.0, -0.5, 9.81, 0.2);
@@ -78,7 +138,11 @@ fn parabolic_path_contact_is_the_quadratic_root_not_the_chord() {
     assert!(t > 0.0 && t < dur);
     let c = w.first_contact(&path, r, tol).expect("hit");
     let vn = (v - g * t).abs();
-    assert!(close(c.theta * dur, t, tol / vn), "{} vs {t}", c.theta * dur);
+    assert!(
+        close(c.theta * dur, t, tol / vn),
+        "{} vs {t}",
+        c.theta * dur
+    );
     assert!(close(c.centre.y, r, tol) && close(c.centre.x, u * t, tol));
     assert!(close(c.normal.y, 1.0, 1e-12));
     // The chord from y(0) to y(T) reaches y = r at θ_ch = (y0 − r)/(y0 − y(T)); there the true
@@ -95,25 +159,50 @@ fn no_tunnelling_through_a_thin_plate_or_a_zero_thickness_wall_at_10_km_s() {
     let r = 1e-5;
     let tol = 1e-6 * r;
     // 10 km/s for 1e-4 s: a 1 m step, straight through the wall position x = 0.5.
-    let path = LinearPath { start: p(0.0, 0.003), velocity: Vec2::new(1e4, 0.0), duration: 1e-4 };
-    let plate = Walls::new(&[body(Shape::Rectangle { width: 1e-3, height: 0.1 }, 0.5, 0.0, 0.0)]).unwrap();
-    let c = plate.first_contact(&path, r, tol).expect("the 1 mm plate must be hit");
+    let path = LinearPath {
+        start: p(0.0, 0.003),
+        velocity: Vec2::new(1e4, 0.0),
+        duration: 1e-4,
+    };
+    let plate = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 1e-3,
+            height: 0.1,
+        },
+        0.5,
+        0.0,
+        0.0,
+    )])
+    .unwrap();
+    let c = plate
+        .first_contact(&path, r, tol)
+        .expect("the 1 mm plate must be hit");
     assert!(close(c.centre.x, 0.5 - 0.5e-3 - r, tol));
     assert!(close(c.theta, 0.5 - 0.5e-3 - r, tol));
     assert!(close(c.normal.x, -1.0, 1e-12));
     let line = Walls::new(&[body(
-        Shape::Polyline { vertices: vec![p(0.5, -0.05), p(0.5, 0.05)] },
+        Shape::Polyline {
+            vertices: vec![p(0.5, -0.05), p(0.5, 0.05)],
+        },
         0.0,
         0.0,
         0.0,
     )])
     .unwrap();
-    let c = line.first_contact(&path, r, tol).expect("the zero-thickness wall must be hit");
+    let c = line
+        .first_contact(&path, r, tol)
+        .expect("the zero-thickness wall must be hit");
     assert!(close(c.centre.x, 0.5 - r, tol));
     assert!(close(c.normal.x, -1.0, 1e-12));
     // From the other side too: both sides of a polyline are walls.
-    let back = LinearPath { start: p(1.0, 0.003), velocity: Vec2::new(-1e4, 0.0), duration: 1e-4 };
-    let c = line.first_contact(&back, r, tol).expect("hit from the right");
+    let back = LinearPath {
+        start: p(1.0, 0.003),
+        velocity: Vec2::new(-1e4, 0.0),
+        duration: 1e-4,
+    };
+    let c = line
+        .first_contact(&back, r, tol)
+        .expect("hit from the right");
     assert!(close(c.centre.x, 0.5 + r, tol) && close(c.normal.x, 1.0, 1e-12));
 }
 
@@ -121,10 +210,23 @@ fn no_tunnelling_through_a_thin_plate_or_a_zero_thickness_wall_at_10_km_s() {
 fn vertex_hit_gets_the_vertex_normal() {
     // Square of side 0.1; the centre moves along y = 0.08 towards −x with r = 0.04: the disc
     // meets the corner (0.05, 0.05) first, at x_c = 0.05 + √(r² − 0.03²).
-    let w = Walls::new(&[body(Shape::Rectangle { width: 0.1, height: 0.1 }, 0.0, 0.0, 0.0)]).unwrap();
+    let w = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 0.1,
+            height: 0.1,
+        },
+        0.0,
+        0.0,
+        0.0,
+    )])
+    .unwrap();
     let r = 0.04;
     let tol = 1e-6 * r;
-    let path = LinearPath { start: p(0.3, 0.08), velocity: Vec2::new(-1.0, 0.0), duration: 1.0 };
+    let path = LinearPath {
+        start: p(0.3, 0.08),
+        velocity: Vec2::new(-1.0, 0.0),
+        duration: 1.0,
+    };
     let c = w.first_contact(&path, r, tol).expect("hit");
     let xc = 0.05 + (r * r - 0.03f64 * 0.03).sqrt();
     assert!(close(c.centre.x, xc, 10.0 * tol), "{} vs {xc}", c.centre.x);
@@ -140,10 +242,22 @@ fn starting_in_contact_and_moving_away_is_not_a_contact() {
     let tol = 1e-6 * r;
     let w = Walls::new(&[
         body(Shape::Circle { radius: 0.05 }, 0.0, 0.0, 0.0),
-        body(Shape::Rectangle { width: 0.2, height: 0.1 }, 1.0, 0.0, 0.0),
+        body(
+            Shape::Rectangle {
+                width: 0.2,
+                height: 0.1,
+            },
+            1.0,
+            0.0,
+            0.0,
+        ),
     ])
     .unwrap();
-    let away = LinearPath { start: p(-0.05 - r, 0.0), velocity: Vec2::new(-5.0, 1.0), duration: 0.01 };
+    let away = LinearPath {
+        start: p(-0.05 - r, 0.0),
+        velocity: Vec2::new(-5.0, 1.0),
+        duration: 0.01,
+    };
     assert_eq!(w.first_contact(&away, r, tol), None);
     // Touching the rectangle's left face from outside and leaving along a curve.
     let away = ConstantAccelerationPath {
@@ -154,15 +268,30 @@ fn starting_in_contact_and_moving_away_is_not_a_contact() {
     };
     assert_eq!(w.first_contact(&away, r, tol), None);
     // Same start moving in: a contact at θ = 0.
-    let into = LinearPath { start: p(0.9 - r, 0.0), velocity: Vec2::new(2.0, 0.5), duration: 0.01 };
-    let c = w.first_contact(&into, r, tol).expect("moving in from contact");
+    let into = LinearPath {
+        start: p(0.9 - r, 0.0),
+        velocity: Vec2::new(2.0, 0.5),
+        duration: 0.01,
+    };
+    let c = w
+        .first_contact(&into, r, tol)
+        .expect("moving in from contact");
     assert!(c.theta <= tol / (2.0 * 0.01) && c.body == 1);
 }
 
 #[test]
 fn a_bounce_that_comes_back_in_the_same_step_is_found() {
     // Leaves the floor y = 0 (in contact) with v_y = 1 m/s under g: back at t = 2v/g.
-    let w = Walls::new(&[body(Shape::Rectangle { width: 4.0, height: 0.1 }, 0.0, -0.05, 0.0)]).unwrap();
+    let w = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 4.0,
+            height: 0.1,
+        },
+        0.0,
+        -0.05,
+        0.0,
+    )])
+    .unwrap();
     let r = 1e-3;
     let tol = 1e-6 * r;
     let (v, g, dur) = (1.0, 9.81, 0.3);
@@ -179,11 +308,24 @@ fn a_bounce_that_comes_back_in_the_same_step_is_found() {
 
 #[test]
 fn moving_parallel_at_radius_plus_two_tol_or_sliding_is_not_a_contact() {
-    let w = Walls::new(&[body(Shape::Rectangle { width: 2.0, height: 0.1 }, 0.0, -0.05, 0.0)]).unwrap();
+    let w = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 2.0,
+            height: 0.1,
+        },
+        0.0,
+        -0.05,
+        0.0,
+    )])
+    .unwrap();
     let r = 1e-3;
     let tol = 1e-6 * r;
     for y in [r + 2.0 * tol, r, r - 0.25 * tol] {
-        let path = LinearPath { start: p(-0.5, y), velocity: Vec2::new(30.0, 0.0), duration: 0.02 };
+        let path = LinearPath {
+            start: p(-0.5, y),
+            velocity: Vec2::new(30.0, 0.0),
+            duration: 0.02,
+        };
         assert_eq!(w.first_contact(&path, r, tol), None, "y − r = {}", y - r);
     }
 }
@@ -196,7 +338,9 @@ fn wedge() -> (Walls, Vec2, Vec2, Vec2, Vec2) {
     let upper = Vec2::new(c, s);
     let lower = Vec2::new(c, -s);
     let w = Walls::new(&[body(
-        Shape::Polyline { vertices: vec![Point2::from(upper), p(0.0, 0.0), Point2::from(lower)] },
+        Shape::Polyline {
+            vertices: vec![Point2::from(upper), p(0.0, 0.0), Point2::from(lower)],
+        },
         0.0,
         0.0,
         0.0,
@@ -212,7 +356,11 @@ fn concave_corner_flying_in_hits_the_upper_wall_at_the_analytic_point() {
     let tol = 1e-6 * r;
     let c0 = p(0.5, 0.01);
     let v = Vec2::new(-10.0, 0.0);
-    let path = LinearPath { start: c0, velocity: v, duration: 0.1 };
+    let path = LinearPath {
+        start: c0,
+        velocity: v,
+        duration: 0.1,
+    };
     // (c0 + v t)·n_u = r  ⇒  t = (r − c0·n_u)/(v·n_u).
     let t = (r - c0.coords.dot(&nu)) / v.dot(&nu);
     let c = w.first_contact(&path, r, tol).expect("hit");
@@ -231,7 +379,11 @@ fn concave_corner_sliding_along_one_wall_hits_the_other() {
     // In contact with the upper wall, sliding along it into the corner.
     let c0 = Point2::from(upper * 0.5 + nu * r);
     let v = -upper * 10.0;
-    let path = LinearPath { start: c0, velocity: v, duration: 0.1 };
+    let path = LinearPath {
+        start: c0,
+        velocity: v,
+        duration: 0.1,
+    };
     let t = (r - c0.coords.dot(&nl)) / v.dot(&nl);
     let c = w.first_contact(&path, r, tol).expect("hit the lower wall");
     assert!((c.normal - nl).norm() < 1e-9, "normal {:?}", c.normal);
@@ -244,11 +396,24 @@ fn rotated_rectangle_is_placed_and_turned() {
     let a = 30f64.to_radians();
     let (s, co) = a.sin_cos();
     let (t_hat, n) = (Vec2::new(co, s), Vec2::new(-s, co));
-    let w = Walls::new(&[body(Shape::Rectangle { width: 0.2, height: 0.02 }, 1.0, 1.0, a)]).unwrap();
+    let w = Walls::new(&[body(
+        Shape::Rectangle {
+            width: 0.2,
+            height: 0.02,
+        },
+        1.0,
+        1.0,
+        a,
+    )])
+    .unwrap();
     let r = 1e-3;
     let tol = 1e-6 * r;
     let c0 = p(1.0, 1.0) + n * 0.3 + t_hat * 0.02;
-    let path = LinearPath { start: c0, velocity: -n * 5.0, duration: 0.1 };
+    let path = LinearPath {
+        start: c0,
+        velocity: -n * 5.0,
+        duration: 0.1,
+    };
     let c = w.first_contact(&path, r, tol).expect("hit");
     let t = (0.3 - 0.01 - r) / 5.0;
     assert!(close(c.theta * 0.1, t, tol / 5.0));
@@ -264,11 +429,23 @@ fn earliest_of_several_bodies_wins() {
     let w = Walls::new(&[
         body(Shape::Circle { radius: 0.05 }, 1.0, 0.0, 0.0),
         body(Shape::Circle { radius: 0.05 }, 0.5, 0.0, 0.0),
-        body(Shape::Rectangle { width: 0.1, height: 1.0 }, 2.0, 0.0, 0.0),
+        body(
+            Shape::Rectangle {
+                width: 0.1,
+                height: 1.0,
+            },
+            2.0,
+            0.0,
+            0.0,
+        ),
     ])
     .unwrap();
     let r = 1e-3;
-    let path = LinearPath { start: p(0.0, 0.0), velocity: Vec2::new(100.0, 0.0), duration: 0.03 };
+    let path = LinearPath {
+        start: p(0.0, 0.0),
+        velocity: Vec2::new(100.0, 0.0),
+        duration: 0.03,
+    };
     let c = w.first_contact(&path, r, 1e-9).unwrap();
     assert_eq!(c.body, 1);
     assert!(close(c.centre.x, 0.45 - r, 1e-9));
@@ -277,12 +454,34 @@ fn earliest_of_several_bodies_wins() {
 #[test]
 fn nearest_signed_distance_is_negative_inside_a_solid() {
     let w = Walls::new(&[
-        body(Shape::Rectangle { width: 0.2, height: 0.1 }, 0.0, 0.0, 0.0),
+        body(
+            Shape::Rectangle {
+                width: 0.2,
+                height: 0.1,
+            },
+            0.0,
+            0.0,
+            0.0,
+        ),
         body(Shape::Circle { radius: 0.05 }, 1.0, 0.0, 0.0),
-        body(Shape::Polyline { vertices: vec![p(-1.0, 1.0), p(1.0, 1.0)] }, 0.0, 0.0, 0.0),
+        body(
+            Shape::Polyline {
+                vertices: vec![p(-1.0, 1.0), p(1.0, 1.0)],
+            },
+            0.0,
+            0.0,
+            0.0,
+        ),
         body(
             Shape::Polygon {
-                vertices: vec![p(0., 0.), p(2., 0.), p(2., 1.), p(1., 1.), p(1., 2.), p(0., 2.)],
+                vertices: vec![
+                    p(0., 0.),
+                    p(2., 0.),
+                    p(2., 1.),
+                    p(1., 1.),
+                    p(1., 2.),
+                    p(0., 2.),
+                ],
             },
             3.0,
             0.0,
@@ -319,46 +518,114 @@ fn invalid_shapes_are_rejected_naming_the_body() {
     };
     let poly = |v: Vec<Point2>| body(Shape::Polygon { vertices: v }, 0.0, 0.0, 0.0);
     let convex = |v: Vec<Point2>| body(Shape::ConvexPolygon { vertices: v }, 0.0, 0.0, 0.0);
-    check(poly(vec![p(0., 0.), p(1., 0.), p(1., 0.), p(0., 1.)]), |e| {
-        matches!(e, WallsError::RepeatedVertex { body: 2, index: 2, other: 1 })
-    });
-    check(poly(vec![p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.), p(0., 0.)]), |e| {
-        matches!(e, WallsError::RepeatedVertex { body: 2, .. })
-    });
-    check(poly(vec![p(0., 0.), p(1., 0.), p(2., 0.), p(1., 1.)]), |e| {
-        matches!(e, WallsError::CollinearVertices { body: 2, index: 1 })
-    });
+    check(
+        poly(vec![p(0., 0.), p(1., 0.), p(1., 0.), p(0., 1.)]),
+        |e| {
+            matches!(
+                e,
+                WallsError::RepeatedVertex {
+                    body: 2,
+                    index: 2,
+                    other: 1
+                }
+            )
+        },
+    );
+    check(
+        poly(vec![p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.), p(0., 0.)]),
+        |e| matches!(e, WallsError::RepeatedVertex { body: 2, .. }),
+    );
+    check(
+        poly(vec![p(0., 0.), p(1., 0.), p(2., 0.), p(1., 1.)]),
+        |e| matches!(e, WallsError::CollinearVertices { body: 2, index: 1 }),
+    );
     check(poly(vec![p(0., 0.), p(1., 0.), p(2., 0.)]), |e| {
         matches!(e, WallsError::CollinearVertices { body: 2, .. })
     });
     // Bow-tie.
-    check(poly(vec![p(0., 0.), p(1., 1.), p(1., 0.), p(0., 1.)]), |e| {
-        matches!(e, WallsError::SelfIntersecting { body: 2, first: 0, second: 2 })
-    });
-    check(convex(vec![p(0., 0.), p(2., 0.), p(1., 0.5), p(2., 2.), p(0., 2.)]), |e| {
-        matches!(e, WallsError::NotConvex { body: 2, index: 2 })
-    });
+    check(
+        poly(vec![p(0., 0.), p(1., 1.), p(1., 0.), p(0., 1.)]),
+        |e| {
+            matches!(
+                e,
+                WallsError::SelfIntersecting {
+                    body: 2,
+                    first: 0,
+                    second: 2
+                }
+            )
+        },
+    );
+    check(
+        convex(vec![p(0., 0.), p(2., 0.), p(1., 0.5), p(2., 2.), p(0., 2.)]),
+        |e| matches!(e, WallsError::NotConvex { body: 2, index: 2 }),
+    );
     check(poly(vec![p(0., 0.), p(1., 0.)]), |e| {
-        matches!(e, WallsError::TooFewVertices { body: 2, needed: 3, got: 2, .. })
+        matches!(
+            e,
+            WallsError::TooFewVertices {
+                body: 2,
+                needed: 3,
+                got: 2,
+                ..
+            }
+        )
     });
-    check(body(Shape::Polyline { vertices: vec![p(0., 0.)] }, 0., 0., 0.), |e| {
-        matches!(e, WallsError::TooFewVertices { body: 2, needed: 2, got: 1, .. })
-    });
+    check(
+        body(
+            Shape::Polyline {
+                vertices: vec![p(0., 0.)],
+            },
+            0.,
+            0.,
+            0.,
+        ),
+        |e| {
+            matches!(
+                e,
+                WallsError::TooFewVertices {
+                    body: 2,
+                    needed: 2,
+                    got: 1,
+                    ..
+                }
+            )
+        },
+    );
     check(body(Shape::Circle { radius: 0.0 }, 0., 0., 0.), |e| {
         matches!(e, WallsError::NonPositive { body: 2, .. })
     });
     check(body(Shape::Circle { radius: -1.0 }, 0., 0., 0.), |e| {
         matches!(e, WallsError::NonPositive { body: 2, .. })
     });
-    check(body(Shape::Rectangle { width: 1.0, height: 0.0 }, 0., 0., 0.), |e| {
-        matches!(e, WallsError::NonPositive { body: 2, what: "rectangle height", .. })
-    });
+    check(
+        body(
+            Shape::Rectangle {
+                width: 1.0,
+                height: 0.0,
+            },
+            0.,
+            0.,
+            0.,
+        ),
+        |e| {
+            matches!(
+                e,
+                WallsError::NonPositive {
+                    body: 2,
+                    what: "rectangle height",
+                    ..
+                }
+            )
+        },
+    );
     check(poly(vec![p(0., 0.), p(1., f64::NAN), p(0., 1.)]), |e| {
         matches!(e, WallsError::NonFinite { body: 2, .. })
     });
-    check(body(Shape::Circle { radius: 1.0 }, f64::INFINITY, 0., 0.), |e| {
-        matches!(e, WallsError::NonFinite { body: 2, .. })
-    });
+    check(
+        body(Shape::Circle { radius: 1.0 }, f64::INFINITY, 0., 0.),
+        |e| matches!(e, WallsError::NonFinite { body: 2, .. }),
+    );
     // Both orientations of a valid convex polygon are accepted.
     let sq = vec![p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)];
     let mut rev = sq.clone();
@@ -370,13 +637,31 @@ fn invalid_shapes_are_rejected_naming_the_body() {
 fn outlines_are_closed_and_on_the_surface() {
     let w = Walls::new(&[
         body(Shape::Circle { radius: 0.5 }, 1.0, 2.0, 0.0),
-        body(Shape::Rectangle { width: 2.0, height: 1.0 }, 0.0, 0.0, 0.3),
-        body(Shape::Polyline { vertices: vec![p(0., 0.), p(1., 0.), p(1., 1.)] }, 0.0, 0.0, 0.0),
+        body(
+            Shape::Rectangle {
+                width: 2.0,
+                height: 1.0,
+            },
+            0.0,
+            0.0,
+            0.3,
+        ),
+        body(
+            Shape::Polyline {
+                vertices: vec![p(0., 0.), p(1., 0.), p(1., 1.)],
+            },
+            0.0,
+            0.0,
+            0.0,
+        ),
     ])
     .unwrap();
     let o = w.body_outline(0, 16);
     assert_eq!(o.len(), 17);
-    assert!(o.iter().all(|q| close((q - p(1.0, 2.0)).norm(), 0.5, 1e-15)));
+    assert!(
+        o.iter()
+            .all(|q| close((q - p(1.0, 2.0)).norm(), 0.5, 1e-15))
+    );
     let o = w.body_outline(1, 16);
     assert!(o.len() == 5 && o[0] == o[4]);
     assert_eq!(w.body_outline(2, 16).len(), 3);
@@ -434,4 +719,158 @@ proptest! {
             None => prop_assert!(inner.is_none(), "missed a contact at θ = {:?}", inner),
         }
     }
+}
+
+/// A quartic path in θ (the degree of Dormand–Prince dense output): x = Σ c_k θ^k.
+struct Quartic {
+    c: [Vec2; 5],
+    duration: f64,
+}
+
+impl PathSegment for Quartic {
+    fn position(&self, th: f64) -> Point2 {
+        let c = &self.c;
+        Point2::from(c[0] + (c[1] + (c[2] + (c[3] + c[4] * th) * th) * th) * th)
+    }
+    fn velocity(&self, th: f64) -> Vec2 {
+        let c = &self.c;
+        (c[1] + (c[2] * 2.0 + (c[3] * 3.0 + c[4] * (4.0 * th)) * th) * th) / self.duration
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+}
+
+/// Signed distance to a box of half-sizes (hx, hy) centred at `o`, turned by `a` (the textbook
+/// box SDF in the box frame).
+fn box_sdf(q: &Point2, o: &Point2, a: f64, hx: f64, hy: f64) -> f64 {
+    let (s, c) = a.sin_cos();
+    let w = q - o;
+    let (lx, ly) = (
+        (c * w.x + s * w.y).abs() - hx,
+        (-s * w.x + c * w.y).abs() - hy,
+    );
+    let out = Vec2::new(lx.max(0.0), ly.max(0.0)).norm();
+    out + lx.max(ly).min(0.0)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Curved (quartic) paths among a circle and a turned box: the answer must satisfy the
+    /// documented guarantee when checked on a fine grid with the textbook distance functions:
+    /// |g(θ)| ≤ tol at the contact and g ≥ −tol at every grid θ before it (or everywhere).
+    #[test]
+    fn curved_paths_meet_the_guarantee_on_a_fine_grid(
+        c1 in (-0.6f64..0.6, -0.6f64..0.6), c2 in (-0.5f64..0.5, -0.5f64..0.5),
+        c3 in (-0.3f64..0.3, -0.3f64..0.3), c4 in (-0.2f64..0.2, -0.2f64..0.2),
+        x0 in (-0.4f64..0.4, -0.4f64..0.4), r in 1e-4f64..0.02, a in 0.0f64..3.0,
+    ) {
+        let circle = (p(0.25, 0.1), 0.08);
+        let bx = (p(-0.2, -0.15), a, 0.12, 0.03);
+        let walls = Walls::new(&[
+            body(Shape::Circle { radius: circle.1 }, circle.0.x, circle.0.y, 0.0),
+            body(Shape::Rectangle { width: 2.0 * bx.2, height: 2.0 * bx.3 }, bx.0.x, bx.0.y, bx.1),
+        ]).unwrap();
+        let tol = 1e-6 * r;
+        let path = Quartic {
+            c: [Vec2::new(x0.0, x0.1), Vec2::new(c1.0, c1.1), Vec2::new(c2.0, c2.1),
+                Vec2::new(c3.0, c3.1), Vec2::new(c4.0, c4.1)],
+            duration: 0.01,
+        };
+        let g = |th: f64| {
+            let q = path.position(th);
+            ((q - circle.0).norm() - circle.1).min(box_sdf(&q, &bx.0, bx.1, bx.2, bx.3)) - r
+        };
+        // Start clear of both bodies (the tracker never starts a step penetrated).
+        prop_assume!(g(0.0) > tol);
+        let got = walls.first_contact(&path, r, tol);
+        let end = got.map_or(1.0, |c| c.theta);
+        let n = 5_000;
+        for i in 0..n {
+            let th = end * i as f64 / n as f64;
+            prop_assert!(g(th) >= -tol, "g({th}) = {} before the answer {got:?}", g(th));
+        }
+        if let Some(c) = got {
+            prop_assert!(g(c.theta).abs() <= tol, "g at contact = {}", g(c.theta));
+            prop_assert!((c.centre - path.position(c.theta)).norm() == 0.0);
+            prop_assert!(((c.centre - c.point).norm() - r).abs() <= tol);
+            prop_assert!((c.normal - (c.centre - c.point).normalize()).norm() < 1e-6);
+            prop_assert!(c.normal.dot(&path.velocity(c.theta)) <= 1e-9 * path.velocity(c.theta).norm());
+        }
+    }
+}
+
+#[test]
+fn queries_do_not_allocate() {
+    // A bank of 400 circles plus a 50-segment polyline and a concave polygon.
+    let mut defs: Vec<BodyDef> = (0..400)
+        .map(|k| {
+            body(
+                Shape::Circle { radius: 0.01 },
+                (k % 20) as f64 * 0.05,
+                (k / 20) as f64 * 0.05,
+                0.0,
+            )
+        })
+        .collect();
+    let wave: Vec<Point2> = (0..51)
+        .map(|i| p(i as f64 * 0.02, -0.1 + 0.01 * (i as f64).sin()))
+        .collect();
+    defs.push(body(Shape::Polyline { vertices: wave }, 0.0, 0.0, 0.0));
+    defs.push(body(
+        Shape::Polygon {
+            vertices: vec![
+                p(0., 0.),
+                p(2., 0.),
+                p(2., 1.),
+                p(1., 1.),
+                p(1., 2.),
+                p(0., 2.),
+            ],
+        },
+        -3.0,
+        0.0,
+        0.0,
+    ));
+    let w = Walls::new(&defs).unwrap();
+    let paths = [
+        ConstantAccelerationPath {
+            start: p(0.5 - 0.0102, 0.5),
+            velocity: Vec2::new(200.0, 0.0),
+            acceleration: Vec2::new(0.0, 2e5),
+            duration: 1e-6,
+        },
+        ConstantAccelerationPath {
+            start: p(0.3, -0.05),
+            velocity: Vec2::new(1.0, -20.0),
+            acceleration: Vec2::new(0.0, -9.81),
+            duration: 0.01,
+        },
+        ConstantAccelerationPath {
+            start: p(-2.5, 1.5),
+            velocity: Vec2::new(10.0, -10.0),
+            acceleration: Vec2::new(0.0, -9.81),
+            duration: 0.1,
+        },
+        ConstantAccelerationPath {
+            start: p(0.525, 0.525),
+            velocity: Vec2::new(1.0, 0.0),
+            acceleration: Vec2::zeros(),
+            duration: 1e-3,
+        },
+    ];
+    // The counter sees this thread's allocations.
+    let probe = ALLOCS.with(|c| c.get());
+    let v = black_box(vec![1u8; 3]);
+    assert!(ALLOCS.with(|c| c.get()) > probe && v.len() == 3);
+    let before = ALLOCS.with(|c| c.get());
+    let mut hits = 0;
+    for path in &paths {
+        hits += usize::from(w.first_contact(path, 5e-5, 5e-11).is_some());
+        hits += usize::from(w.nearest(&path.start, 1.0).is_some());
+    }
+    let after = ALLOCS.with(|c| c.get());
+    assert_eq!(after - before, 0, "allocations in queries");
+    assert!(hits >= 6, "the queries must do real work ({hits} hits)");
 }

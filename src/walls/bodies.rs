@@ -19,14 +19,27 @@ pub enum WallsError {
     #[error("body {body}: {what} is not a finite number")]
     NonFinite { body: usize, what: String },
     #[error("body {body}: {what} must be positive, got {value}")]
-    NonPositive { body: usize, what: &'static str, value: f64 },
+    NonPositive {
+        body: usize,
+        what: &'static str,
+        value: f64,
+    },
     #[error("body {body}: a {kind} needs at least {needed} vertices, got {got}")]
-    TooFewVertices { body: usize, kind: &'static str, needed: usize, got: usize },
+    TooFewVertices {
+        body: usize,
+        kind: &'static str,
+        needed: usize,
+        got: usize,
+    },
     #[error(
         "body {body}: vertex {index} repeats vertex {other} (zero-length edge; do not close a \
          polygon by repeating its first vertex)"
     )]
-    RepeatedVertex { body: usize, index: usize, other: usize },
+    RepeatedVertex {
+        body: usize,
+        index: usize,
+        other: usize,
+    },
     #[error(
         "body {body}: vertex {index} is collinear with its neighbours (degenerate corner); \
          remove it"
@@ -35,7 +48,11 @@ pub enum WallsError {
     #[error("body {body}: the polygon has zero area")]
     ZeroArea { body: usize },
     #[error("body {body}: edges {first} and {second} intersect; the polygon must be simple")]
-    SelfIntersecting { body: usize, first: usize, second: usize },
+    SelfIntersecting {
+        body: usize,
+        first: usize,
+        second: usize,
+    },
     #[error(
         "body {body}: vertex {index} is reflex, the polygon is not convex (use `Polygon` for \
          concave shapes)"
@@ -68,9 +85,16 @@ pub struct Body {
 /// One feature of a body: the whole circle, or one boundary segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Feature {
-    Circle { centre: Point2, radius: f64 },
+    Circle {
+        centre: Point2,
+        radius: f64,
+    },
     /// A boundary segment; `outward` is its outward unit normal on a solid polygon.
-    Segment { a: Point2, b: Point2, outward: Option<Vec2> },
+    Segment {
+        a: Point2,
+        b: Point2,
+        outward: Option<Vec2>,
+    },
 }
 
 impl Feature {
@@ -83,7 +107,11 @@ impl Feature {
                 let w = p - centre;
                 let r = w.norm();
                 let normal = if r > 0.0 { w / r } else { Vec2::x() };
-                Projection { distance: r - radius, point: centre + normal * *radius, normal }
+                Projection {
+                    distance: r - radius,
+                    point: centre + normal * *radius,
+                    normal,
+                }
             }
             Feature::Segment { a, b, outward } => {
                 let (q, dist) = sweep::closest_on_segment(p, a, b);
@@ -95,7 +123,11 @@ impl Feature {
                         Vec2::new(-t.y, t.x)
                     })
                 };
-                Projection { distance: dist, point: q, normal }
+                Projection {
+                    distance: dist,
+                    point: q,
+                    normal,
+                }
             }
         }
     }
@@ -153,12 +185,24 @@ fn segments_intersect(p1: &Point2, p2: &Point2, p3: &Point2, p4: &Point2) -> boo
 }
 
 fn check_finite(body: usize, v: f64, what: impl FnOnce() -> String) -> Result<(), WallsError> {
-    if v.is_finite() { Ok(()) } else { Err(WallsError::NonFinite { body, what: what() }) }
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(WallsError::NonFinite { body, what: what() })
+    }
 }
 
 fn check_positive(body: usize, v: f64, what: &'static str) -> Result<(), WallsError> {
     check_finite(body, v, || what.to_string())?;
-    if v > 0.0 { Ok(()) } else { Err(WallsError::NonPositive { body, what, value: v }) }
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(WallsError::NonPositive {
+            body,
+            what,
+            value: v,
+        })
+    }
 }
 
 /// Relative tolerance on |sin| of a corner angle below which three vertices count as collinear.
@@ -169,12 +213,21 @@ fn validate_polygon(body: usize, vs: &[Point2], convex: bool) -> Result<Vec<Poin
     let kind = if convex { "convex polygon" } else { "polygon" };
     let n = vs.len();
     if n < 3 {
-        return Err(WallsError::TooFewVertices { body, kind, needed: 3, got: n });
+        return Err(WallsError::TooFewVertices {
+            body,
+            kind,
+            needed: 3,
+            got: n,
+        });
     }
     for i in 0..n {
         let j = (i + 1) % n;
         if vs[i] == vs[j] {
-            return Err(WallsError::RepeatedVertex { body, index: j.max(i), other: j.min(i) });
+            return Err(WallsError::RepeatedVertex {
+                body,
+                index: j.max(i),
+                other: j.min(i),
+            });
         }
     }
     for i in 0..n {
@@ -195,11 +248,17 @@ fn validate_polygon(body: usize, vs: &[Point2], convex: bool) -> Result<Vec<Poin
             let (a, b) = (&vs[i], &vs[(i + 1) % n]);
             let (c, d) = (&vs[j], &vs[(j + 1) % n]);
             if segments_intersect(a, b, c, d) {
-                return Err(WallsError::SelfIntersecting { body, first: i, second: j });
+                return Err(WallsError::SelfIntersecting {
+                    body,
+                    first: i,
+                    second: j,
+                });
             }
         }
     }
-    let area2: f64 = (0..n).map(|i| cross(&vs[i].coords, &vs[(i + 1) % n].coords)).sum();
+    let area2: f64 = (0..n)
+        .map(|i| cross(&vs[i].coords, &vs[(i + 1) % n].coords))
+        .sum();
     if area2 == 0.0 {
         return Err(WallsError::ZeroArea { body });
     }
@@ -253,12 +312,19 @@ impl Body {
                 })
                 .collect();
             let idx = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
-            Geometry::Poly { line: Polyline::new(world, Some(idx)), solid: true, convex }
+            Geometry::Poly {
+                line: Polyline::new(world, Some(idx)),
+                solid: true,
+                convex,
+            }
         };
         let geometry = match &def.shape {
             Shape::Circle { radius } => {
                 check_positive(body, *radius, "circle radius")?;
-                Geometry::Circle { centre: def.position, radius: *radius }
+                Geometry::Circle {
+                    centre: def.position,
+                    radius: *radius,
+                }
             }
             Shape::Rectangle { width, height } => {
                 check_positive(body, *width, "rectangle width")?;
@@ -292,17 +358,26 @@ impl Body {
                 }
                 for i in 1..n {
                     if vertices[i] == vertices[i - 1] {
-                        return Err(WallsError::RepeatedVertex { body, index: i, other: i - 1 });
+                        return Err(WallsError::RepeatedVertex {
+                            body,
+                            index: i,
+                            other: i - 1,
+                        });
                     }
                 }
                 let world: Vec<Point2> = vertices.iter().map(place).collect();
-                Geometry::Poly { line: Polyline::new(world, None), solid: false, convex: vec![] }
+                Geometry::Poly {
+                    line: Polyline::new(world, None),
+                    solid: false,
+                    convex: vec![],
+                }
             }
         };
         let aabb = match &geometry {
-            Geometry::Circle { centre, radius } => {
-                Aabb::new(centre - Vec2::repeat(*radius), centre + Vec2::repeat(*radius))
-            }
+            Geometry::Circle { centre, radius } => Aabb::new(
+                centre - Vec2::repeat(*radius),
+                centre + Vec2::repeat(*radius),
+            ),
             Geometry::Poly { line, .. } => line.local_aabb(),
         };
         Ok(Self { geometry, aabb })
@@ -323,14 +398,26 @@ impl Body {
                 let w = p - centre;
                 let r = w.norm();
                 let normal = if r > 0.0 { w / r } else { Vec2::x() };
-                Projection { distance: r - radius, point: centre + normal * *radius, normal }
+                Projection {
+                    distance: r - radius,
+                    point: centre + normal * *radius,
+                    normal,
+                }
             }
-            Geometry::Poly { line, solid, convex } => {
+            Geometry::Poly {
+                line,
+                solid,
+                convex,
+            } => {
                 let Some((seg, (proj, loc))) = CompositeShapeRef(line)
                     .project_local_point_and_get_location(p, f64::MAX, false)
                 else {
                     // Only for a non-finite `p`: nothing is near it.
-                    return Projection { distance: f64::INFINITY, point: *p, normal: Vec2::x() };
+                    return Projection {
+                        distance: f64::INFINITY,
+                        point: *p,
+                        normal: Vec2::x(),
+                    };
                 };
                 let s = line.segment(seg);
                 let t = s.b - s.a;
@@ -351,7 +438,11 @@ impl Body {
                     // On the surface: the edge normal (right of the direction for a CCW loop).
                     Vec2::new(t.y, -t.x).normalize()
                 };
-                Projection { distance: if inside { -dist } else { dist }, point: q, normal }
+                Projection {
+                    distance: if inside { -dist } else { dist },
+                    point: q,
+                    normal,
+                }
             }
         }
     }
@@ -382,10 +473,10 @@ impl Body {
                 let mut best: Option<(f64, u32)> = None;
                 let mut visit = |i: u32| {
                     let s = line.segment(i);
-                    if let Some(t) = take(sweep::capsule(p0, d, &s.a, &s.b, rad)) {
-                        if best.is_none_or(|(b, _)| t < b) {
-                            best = Some((t, i));
-                        }
+                    if let Some(t) = take(sweep::capsule(p0, d, &s.a, &s.b, rad))
+                        && best.is_none_or(|(b, _)| t < b)
+                    {
+                        best = Some((t, i));
                     }
                 };
                 if line.num_segments() <= 8 {
@@ -402,12 +493,19 @@ impl Body {
     /// normal for a solid polygon).
     pub fn feature(&self, k: u32) -> Feature {
         match &self.geometry {
-            Geometry::Circle { centre, radius } => Feature::Circle { centre: *centre, radius: *radius },
+            Geometry::Circle { centre, radius } => Feature::Circle {
+                centre: *centre,
+                radius: *radius,
+            },
             Geometry::Poly { line, solid, .. } => {
                 let s = line.segment(k);
                 let t = s.b - s.a;
                 let outward = solid.then(|| Vec2::new(t.y, -t.x).normalize());
-                Feature::Segment { a: s.a, b: s.b, outward }
+                Feature::Segment {
+                    a: s.a,
+                    b: s.b,
+                    outward,
+                }
             }
         }
     }
@@ -474,14 +572,23 @@ mod tests {
         ];
         let b = Body::new(
             0,
-            &BodyDef { shape: Shape::Polygon { vertices: vs.clone() }, position: Point2::origin(), rotation: 0.0 },
+            &BodyDef {
+                shape: Shape::Polygon {
+                    vertices: vs.clone(),
+                },
+                position: Point2::origin(),
+                rotation: 0.0,
+            },
         )
         .unwrap();
         let mut k = 0u64;
         for i in 0..61 {
             for j in 0..61 {
                 // An irrational-ish offset keeps samples off the edges.
-                let p = Point2::new(-0.5 + i as f64 * 0.05 + 1.3e-4, -0.5 + j as f64 * 0.05 + 0.7e-4);
+                let p = Point2::new(
+                    -0.5 + i as f64 * 0.05 + 1.3e-4,
+                    -0.5 + j as f64 * 0.05 + 0.7e-4,
+                );
                 let pr = b.project(&p);
                 assert_eq!(pr.distance < 0.0, crossing_inside(&vs, &p), "at {p:?}");
                 k += 1;
@@ -497,9 +604,29 @@ mod tests {
     #[test]
     fn segment_intersection_cases() {
         let p = |x, y| Point2::new(x, y);
-        assert!(segments_intersect(&p(0., 0.), &p(1., 1.), &p(0., 1.), &p(1., 0.)));
-        assert!(!segments_intersect(&p(0., 0.), &p(1., 0.), &p(0., 1.), &p(1., 1.)));
-        assert!(segments_intersect(&p(0., 0.), &p(2., 0.), &p(1., 0.), &p(3., 0.)));
-        assert!(segments_intersect(&p(0., 0.), &p(2., 0.), &p(1., 0.), &p(1., 1.)));
+        assert!(segments_intersect(
+            &p(0., 0.),
+            &p(1., 1.),
+            &p(0., 1.),
+            &p(1., 0.)
+        ));
+        assert!(!segments_intersect(
+            &p(0., 0.),
+            &p(1., 0.),
+            &p(0., 1.),
+            &p(1., 1.)
+        ));
+        assert!(segments_intersect(
+            &p(0., 0.),
+            &p(2., 0.),
+            &p(1., 0.),
+            &p(3., 0.)
+        ));
+        assert!(segments_intersect(
+            &p(0., 0.),
+            &p(2., 0.),
+            &p(1., 0.),
+            &p(1., 1.)
+        ));
     }
 }

@@ -35,7 +35,9 @@ impl Candidates {
 impl BroadPhase {
     /// Builds the BVH over the given AABBs (binned SAH build).
     pub fn new(aabbs: impl Iterator<Item = Aabb>) -> Self {
-        Self { bvh: Bvh::from_iter(BvhBuildStrategy::Binned, aabbs.enumerate()) }
+        Self {
+            bvh: Bvh::from_iter(BvhBuildStrategy::Binned, aabbs.enumerate()),
+        }
     }
 
     /// Calls `f(body)` for every body whose AABB meets `aabb`.
@@ -55,7 +57,11 @@ impl BroadPhase {
 
     /// The bodies whose AABBs meet `aabb`.
     pub fn candidates(&self, aabb: &Aabb) -> Candidates {
-        let mut c = Candidates { ids: [0; MAX_CANDIDATES], len: 0, overflow: false };
+        let mut c = Candidates {
+            ids: [0; MAX_CANDIDATES],
+            len: 0,
+            overflow: false,
+        };
         self.for_each(aabb, |i| {
             if c.len < MAX_CANDIDATES {
                 c.ids[c.len] = i as u32;

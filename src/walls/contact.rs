@@ -21,8 +21,10 @@
 //!    start rule (an overlapping start counts only when moving deeper). Entry at θ_c ⇒
 //!    g(θ_c) ≤ r₋ + η − r < 0 and g > −3τ/4 on [a, θ_c): a sign change is bracketed.
 //! 4. **Root on the true curve.** Illinois (regula falsi with the Illinois modification) on
-//!    g(x(θ)) over [θ_lo, θ_c], θ_lo from the chord swept at r + η (g ≥ 0 there), until
-//!    |g| ≤ τ/8.
+//!    g_f(θ) = dist(x(θ), f) − r for the feature f (edge, vertex-capped edge or circle) that the
+//!    chord hit, over [θ_lo, θ_c], θ_lo where the chord enters f inflated by r + η (g_f ≥ 0
+//!    there), until |g_f| ≤ τ/8. Working on the hit feature alone keeps a wall the disc is
+//!    sliding along (g ≈ 0 throughout) out of the root search.
 //!
 //! # Guarantee
 //!
@@ -39,9 +41,9 @@
 //! (distance to a convex set is convex along a line), where the iterative cast carries its own
 //! tolerance (~1e-7 relative) that is far above the tracker's τ ≈ 1e-6 r.
 
+use super::bodies::Feature;
 use super::broad::Candidates;
 use super::path::{PathSegment, chord_deviation_bound};
-use super::bodies::Feature;
 use super::sweep::Sweep;
 use super::{Contact, Walls};
 use crate::state::{Point2, Vec2};
@@ -106,10 +108,10 @@ impl Scope<'_> {
         let bx = chord_box(p0, d, rad);
         let mut best: Option<(f64, usize, u32)> = None;
         self.for_each(&bx, |i| {
-            if let Some((s, k)) = self.walls.bodies[i].sweep(p0, d, rad, conservative, &bx) {
-                if best.is_none_or(|(b, _, _)| s < b) {
-                    best = Some((s, i, k));
-                }
+            if let Some((s, k)) = self.walls.bodies[i].sweep(p0, d, rad, conservative, &bx)
+                && best.is_none_or(|(b, _, _)| s < b)
+            {
+                best = Some((s, i, k));
             }
         });
         best
@@ -148,13 +150,24 @@ impl Walls {
         let pm = path.position(0.5);
         if self.is_empty()
             || !(radius >= 0.0 && radius.is_finite() && dur.is_finite())
-            || ![p0, p1, pm, Point2::from(d0), Point2::from(d1)].iter().all(finite)
+            || ![p0, p1, pm, Point2::from(d0), Point2::from(d1)]
+                .iter()
+                .all(finite)
         {
             return None;
         }
-        let scale = p0.coords.amax().max(p1.coords.amax()).max(radius).max(f64::MIN_POSITIVE);
+        let scale = p0
+            .coords
+            .amax()
+            .max(p1.coords.amax())
+            .max(radius)
+            .max(f64::MIN_POSITIVE);
         let floor = 64.0 * f64::EPSILON * scale;
-        let tol = if tol.is_finite() { tol.max(floor) } else { floor };
+        let tol = if tol.is_finite() {
+            tol.max(floor)
+        } else {
+            floor
+        };
         let eta = 0.25 * tol;
         let r_in = (radius - 0.5 * tol).max(0.0);
 
@@ -168,7 +181,12 @@ impl Walls {
         if !cands.overflow && cands.as_slice().is_empty() {
             return None;
         }
-        let mut scope = Scope { walls: self, cands, excluded: [0; MAX_EXCLUDED], n_excluded: 0 };
+        let mut scope = Scope {
+            walls: self,
+            cands,
+            excluded: [0; MAX_EXCLUDED],
+            n_excluded: 0,
+        };
 
         // A start inside a solid polygon: a contact now if moving deeper, else that body is
         // ignored (its boundary would otherwise be "hit" from inside on the way out).
@@ -179,14 +197,22 @@ impl Walls {
         let mut n_excluded = 0;
         scope.for_each(&start_box, |i| {
             let b = &self.bodies[i];
-            if at_start.is_some() || !b.is_solid() || matches!(b.geometry, super::bodies::Geometry::Circle { .. }) {
+            if at_start.is_some()
+                || !b.is_solid()
+                || matches!(b.geometry, super::bodies::Geometry::Circle { .. })
+            {
                 return;
             }
             let pr = b.project(&p0);
             if pr.distance < 0.0 {
                 if d0.dot(&pr.normal) < 0.0 {
-                    at_start =
-                        Some(Contact { theta: 0.0, body: i, point: pr.point, normal: pr.normal, centre: p0 });
+                    at_start = Some(Contact {
+                        theta: 0.0,
+                        body: i,
+                        point: pr.point,
+                        normal: pr.normal,
+                        centre: p0,
+                    });
                 } else if n_excluded < MAX_EXCLUDED {
                     excluded[n_excluded] = i as u32;
                     n_excluded += 1;
@@ -200,7 +226,15 @@ impl Walls {
         scope.n_excluded = n_excluded;
 
         // 2.–3. Branch and bound over sub-chords.
-        let mut stack = [Node { a: 0.0, b: 1.0, pa: p0, pb: p1, da: d0, db: d1, depth: 0 }; STACK];
+        let mut stack = [Node {
+            a: 0.0,
+            b: 1.0,
+            pa: p0,
+            pb: p1,
+            da: d0,
+            db: d1,
+            depth: 0,
+        }; STACK];
         let mut top = 1usize;
         while top > 0 {
             top -= 1;
@@ -218,7 +252,9 @@ impl Walls {
             if exact {
                 if let Some((s, body, k)) = scope.sweep(&n.pa, &chord, r_in, false) {
                     let theta_c = n.a + s * h;
-                    return Some(self.refine(path, &n, theta_c, body, k, radius, tol));
+                    let c = self.refine(path, &n, theta_c, body, k, radius, tol);
+                    let ok = finite(&c.centre) && c.normal.iter().all(|v| v.is_finite());
+                    return ok.then_some(c);
                 }
                 continue;
             }
@@ -226,19 +262,42 @@ impl Walls {
                 continue;
             };
             let a2 = n.a + s0 * h;
-            let (pa2, da2) =
-                if s0 > 0.0 { (path.position(a2), path.velocity(a2) * dur) } else { (n.pa, n.da) };
+            let (pa2, da2) = if s0 > 0.0 {
+                (path.position(a2), path.velocity(a2) * dur)
+            } else {
+                (n.pa, n.da)
+            };
             if !finite(&pa2) || !finite(&Point2::from(da2)) {
                 return None;
             }
             let depth = n.depth + 1;
             if a2 >= m {
-                stack[top] = Node { a: a2, pa: pa2, da: da2, depth, ..n };
+                stack[top] = Node {
+                    a: a2,
+                    pa: pa2,
+                    da: da2,
+                    depth,
+                    ..n
+                };
                 top += 1;
             } else {
                 let dm = path.velocity(m) * dur;
-                stack[top] = Node { a: m, pa: pm, da: dm, depth, ..n };
-                stack[top + 1] = Node { a: a2, b: m, pa: pa2, pb: pm, da: da2, db: dm, depth };
+                stack[top] = Node {
+                    a: m,
+                    pa: pm,
+                    da: dm,
+                    depth,
+                    ..n
+                };
+                stack[top + 1] = Node {
+                    a: a2,
+                    b: m,
+                    pa: pa2,
+                    pb: pm,
+                    da: da2,
+                    db: dm,
+                    depth,
+                };
                 top += 2;
             }
         }
@@ -266,15 +325,22 @@ impl Walls {
         let contact = |theta: f64, x: Point2| {
             let pr = feature.project(&x);
             let mut normal = pr.normal;
-            if let Feature::Segment { outward: None, .. } = feature {
-                if pr.distance == 0.0 && normal.dot(&path.velocity(theta)) > 0.0 {
-                    normal = -normal;
-                }
+            if let Feature::Segment { outward: None, .. } = feature
+                && pr.distance == 0.0
+                && normal.dot(&path.velocity(theta)) > 0.0
+            {
+                normal = -normal;
             }
-            Contact { theta, body, point: pr.point, normal, centre: x }
+            Contact {
+                theta,
+                body,
+                point: pr.point,
+                normal,
+                centre: x,
+            }
         };
         let hi = eval(theta_c);
-        if !(hi.0 <= 0.0) {
+        if hi.0 > 0.0 || hi.0.is_nan() {
             // Only if the deviation bound failed: keep the chord's answer.
             return contact(theta_c, hi.1);
         }
@@ -292,7 +358,7 @@ impl Walls {
             lo_t = n.a;
             lo = eval(lo_t);
         }
-        if !(lo.0 > 0.0) {
+        if lo.0 <= 0.0 || lo.0.is_nan() {
             // Already within (−3τ/4, 0] at the interval start: that is the first touch.
             return contact(lo_t, lo.1);
         }

@@ -126,7 +126,10 @@ impl Walls {
     /// list of an open polyline. Circles get `segments_per_circle` (at least 3) segments.
     /// Empty for an index out of range.
     pub fn body_outline(&self, i: usize, segments_per_circle: usize) -> Vec<Point2> {
-        self.bodies.get(i).map(|b| b.outline(segments_per_circle)).unwrap_or_default()
+        self.bodies
+            .get(i)
+            .map(|b| b.outline(segments_per_circle))
+            .unwrap_or_default()
     }
 }
 

@@ -32,7 +32,9 @@ pub fn disc(p0: &Point2, d: &Vec2, c: &Point2, rad: f64) -> Sweep {
     let dist = w.norm();
     let b = w.dot(d);
     if dist <= rad {
-        return Sweep::Overlap { approaching: b < 0.0 };
+        return Sweep::Overlap {
+            approaching: b < 0.0,
+        };
     }
     if b >= 0.0 {
         return Sweep::Miss;
@@ -44,7 +46,11 @@ pub fn disc(p0: &Point2, d: &Vec2, c: &Point2, rad: f64) -> Sweep {
         return Sweep::Miss;
     }
     let s = c0 / (-b + disc.sqrt());
-    if s <= 1.0 { Sweep::Enter(s) } else { Sweep::Miss }
+    if s <= 1.0 {
+        Sweep::Enter(s)
+    } else {
+        Sweep::Miss
+    }
 }
 
 /// Closest point of segment [a, b] to p, and the distance.
@@ -52,7 +58,11 @@ pub fn disc(p0: &Point2, d: &Vec2, c: &Point2, rad: f64) -> Sweep {
 pub fn closest_on_segment(p: &Point2, a: &Point2, b: &Point2) -> (Point2, f64) {
     let ab = b - a;
     let l2 = ab.norm_squared();
-    let u = if l2 > 0.0 { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let u = if l2 > 0.0 {
+        ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let q = a + ab * u;
     (q, (p - q).norm())
 }
@@ -104,7 +114,11 @@ pub fn capsule(p0: &Point2, d: &Vec2, a: &Point2, b: &Point2, rad: f64) -> Sweep
             best = best.min(s);
         }
     }
-    if best <= 1.0 { Sweep::Enter(best) } else { Sweep::Miss }
+    if best <= 1.0 {
+        Sweep::Enter(best)
+    } else {
+        Sweep::Miss
+    }
 }
 
 #[cfg(test)]
@@ -115,18 +129,33 @@ mod tests {
     fn disc_head_on_enters_at_gap_over_length() {
         // From x = −3 towards a unit disc (R = 1) at the origin along +x, chord length 4:
         // entry at x = −1, s = 2/4.
-        let s = disc(&Point2::new(-3.0, 0.0), &Vec2::new(4.0, 0.0), &Point2::origin(), 1.0);
+        let s = disc(
+            &Point2::new(-3.0, 0.0),
+            &Vec2::new(4.0, 0.0),
+            &Point2::origin(),
+            1.0,
+        );
         assert_eq!(s, Sweep::Enter(0.5));
     }
 
     #[test]
     fn disc_offset_line_enters_at_chord_root() {
         // Line y = 0.6 meets the unit circle at x = −0.8: from x = −2, s = 1.2/2.
-        let s = disc(&Point2::new(-2.0, 0.6), &Vec2::new(2.0, 0.0), &Point2::origin(), 1.0);
+        let s = disc(
+            &Point2::new(-2.0, 0.6),
+            &Vec2::new(2.0, 0.0),
+            &Point2::origin(),
+            1.0,
+        );
         let Sweep::Enter(s) = s else { panic!("{s:?}") };
         assert!((s - 0.6).abs() < 1e-15);
         // y = 1.000001 misses.
-        let m = disc(&Point2::new(-2.0, 1.000001), &Vec2::new(4.0, 0.0), &Point2::origin(), 1.0);
+        let m = disc(
+            &Point2::new(-2.0, 1.000001),
+            &Vec2::new(4.0, 0.0),
+            &Point2::origin(),
+            1.0,
+        );
         assert_eq!(m, Sweep::Miss);
     }
 
@@ -134,8 +163,14 @@ mod tests {
     fn disc_start_inside_reports_direction() {
         let c = Point2::origin();
         let p = Point2::new(0.5, 0.0);
-        assert_eq!(disc(&p, &Vec2::new(1.0, 0.0), &c, 1.0), Sweep::Overlap { approaching: false });
-        assert_eq!(disc(&p, &Vec2::new(-1.0, 0.0), &c, 1.0), Sweep::Overlap { approaching: true });
+        assert_eq!(
+            disc(&p, &Vec2::new(1.0, 0.0), &c, 1.0),
+            Sweep::Overlap { approaching: false }
+        );
+        assert_eq!(
+            disc(&p, &Vec2::new(-1.0, 0.0), &c, 1.0),
+            Sweep::Overlap { approaching: true }
+        );
     }
 
     #[test]
