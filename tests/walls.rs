@@ -874,3 +874,35 @@ fn queries_do_not_allocate() {
     assert_eq!(after - before, 0, "allocations in queries");
     assert!(hits >= 6, "the queries must do real work ({hits} hits)");
 }
+
+#[test]
+fn many_candidates_in_one_step_still_give_the_earliest() {
+    // Two rows of 100 circles (more than the broad phase's fixed candidate list) and a long step
+    // along y = 0.05 between the rows (misses), then one along the lower row (hits the first).
+    let defs: Vec<BodyDef> = (0..200)
+        .map(|k| {
+            body(
+                Shape::Circle { radius: 0.01 },
+                (k % 100) as f64 * 0.05,
+                (k / 100) as f64 * 0.1,
+                0.0,
+            )
+        })
+        .collect();
+    let w = Walls::new(&defs).unwrap();
+    let r = 1e-3;
+    let between = LinearPath {
+        start: p(-1.0, 0.05),
+        velocity: Vec2::new(10.0, 0.0),
+        duration: 1.0,
+    };
+    assert_eq!(w.first_contact(&between, r, 1e-9), None);
+    let along = LinearPath {
+        start: p(9.0, 0.0),
+        velocity: Vec2::new(-10.0, 0.0),
+        duration: 1.0,
+    };
+    let c = w.first_contact(&along, r, 1e-9).unwrap();
+    assert_eq!(c.body, 99);
+    assert!(close(c.centre.x, 99.0 * 0.05 + 0.01 + r, 1e-9));
+}
