@@ -4,7 +4,7 @@
 //! components, diameter) from its own PCG stream keyed by (scene seed, particle id), so a particle
 //! is the same whatever the number of threads or the order in which particles are tracked.
 
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_distr::{Distribution, LogNormal};
 use rand_pcg::Pcg64;
 
@@ -86,12 +86,12 @@ impl Injection {
                 (Point2::new(row.x, row.y), None, Some(row))
             }
         };
-        let diameter = match csv.and_then(|r| r.diameter) {
-            Some(d) => d,
+        let diameter = match csv {
+            Some(row) => row.diameter,
             None => draw_diameter(&self.particles.diameter, &mut rng),
         };
         let (vel, omega) = match (velocity_spec, csv) {
-            (_, Some(row)) => (Vec2::new(row.vx, row.vy), row.omega.unwrap_or(self.particles.initial_spin)),
+            (_, Some(row)) => (Vec2::new(row.vx, row.vy), row.omega),
             (Some(v), None) => (draw_velocity(&v, &pos, carrier, &mut rng), self.particles.initial_spin),
             (None, None) => unreachable!("every injector kind gives a velocity"),
         };
