@@ -1,7 +1,31 @@
 //! The impact model of Tsirkunov, Panfilov & Klychnikov (1994) and the models it is compared
 //! against. Pure functions of the wall-frame state; nothing here knows about the tracker.
 //!
-//! Conventions: `../shared/spec/impact-model.md`. (Implementation: see the submodules.)
+//! Conventions: `../shared/spec/impact-model.md`. One concept per submodule:
+//!
+//! | module | concept |
+//! |---|---|
+//! | [`restitution`] | a_n, a_τ correlations, Table-1 materials, clamping to [0, 1] |
+//! | [`frame`] | the wall frame (n, t with u1 ≥ 0, s = (t × n)·ẑ, ω_local = s ω_z) |
+//! | [`tsirkunov`] | slip and stick regimes, the root z = tan(α_l/2) of eq. (10) |
+//! | [`finite_kappa`] | eq. (7) for any κ, α (misprint corrected) and α(κ) from eq. (8) |
+//! | [`energy`] | energy restitution a_et, a_er, a_e |
+//! | [`models`] | every model in the wall frame |
+//!
+//! [`collide`] is the entry point for the tracker: global velocity, spin and normal in, global
+//! velocity and spin out, with an [`ImpactRecord`] for the impact log.
+
+pub mod energy;
+pub mod finite_kappa;
+pub mod frame;
+pub mod models;
+pub mod restitution;
+pub mod tsirkunov;
+
+pub use finite_kappa::{AlphaError, alpha_limit, alpha_of_kappa, eq7};
+pub use frame::{LocalState, WallFrame};
+pub use models::{Incoming, Outgoing};
+pub use restitution::BUILTIN_MATERIALS;
 
 use crate::state::Vec2;
 
@@ -20,6 +44,52 @@ pub enum ImpactModel {
     MomentumSpin,
     /// Impulse model with constant restitution e and Coulomb friction μ_f (stick/slide).
     HardSphere { restitution: f64, friction: f64 },
+}
+
+impl ImpactModel {
+    /// Names accepted in scenes and on the command line, in the order of the variants.
+    pub const NAMES: &[&str] = &[
+        "tsirkunov",
+        "tsirkunov-simplified",
+        "classical",
+        "restitution-no-spin",
+        "momentum-spin",
+        "hard-sphere",
+    ];
+
+    /// Default restitution ε (classical) and e (hard-sphere) when none is given.
+    pub const DEFAULT_RESTITUTION: f64 = 0.9;
+    /// Default Coulomb friction μ_f of the hard-sphere model when none is given.
+    pub const DEFAULT_FRICTION: f64 = 0.3;
+
+    /// The model's name (one of [`ImpactModel::NAMES`]).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Tsirkunov => "tsirkunov",
+            Self::TsirkunovSimplified => "tsirkunov-simplified",
+            Self::Classical { .. } => "classical",
+            Self::RestitutionNoSpin => "restitution-no-spin",
+            Self::MomentumSpin => "momentum-spin",
+            Self::HardSphere { .. } => "hard-sphere",
+        }
+    }
+
+    /// The model called `name`, with [`Self::DEFAULT_RESTITUTION`] / [`Self::DEFAULT_FRICTION`]
+    /// for the parameters of `classical` and `hard-sphere`. `None` for an unknown name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "tsirkunov" => Self::Tsirkunov,
+            "tsirkunov-simplified" => Self::TsirkunovSimplified,
+            "classical" => Self::Classical { restitution: Self::DEFAULT_RESTITUTION },
+            "restitution-no-spin" => Self::RestitutionNoSpin,
+            "momentum-spin" => Self::MomentumSpin,
+            "hard-sphere" => Self::HardSphere {
+                restitution: Self::DEFAULT_RESTITUTION,
+                friction: Self::DEFAULT_FRICTION,
+            },
+            _ => return None,
+        })
+    }
 }
 
 /// Normal restitution a_n = |v2|/|v1|.
@@ -65,6 +135,25 @@ pub enum Regime {
     HardSphereSlide = 3,
 }
 
+impl Regime {
+    /// Integer code for output files (the `repr(u8)` discriminant): 0 slip, 1 stick,
+    /// 2 hard-sphere stick, 3 hard-sphere slide.
+    #[inline]
+    pub fn code(self) -> u8 {
+        self as u8
+    }
+
+    /// Short name: `slip`, `stick`, `hard-sphere-stick`, `hard-sphere-slide`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Slip => "slip",
+            Self::Stick => "stick",
+            Self::HardSphereStick => "hard-sphere-stick",
+            Self::HardSphereSlide => "hard-sphere-slide",
+        }
+    }
+}
+
 /// Everything worth logging about one impact (wall frame of `impact-model.md`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImpactRecord {
@@ -104,16 +193,106 @@ pub struct Collision {
     pub record: ImpactRecord,
 }
 
+/// Smallest radius used (m): a zero or negative radius is a caller bug; `|r|` floored here
+/// keeps the result finite.
+const MIN_RADIUS: f64 = 1e-30;
+
 /// Apply `model` with `material` to a particle of radius `radius` (m) arriving with velocity
-/// `vel` (m/s) and spin `omega` (rad/s) at a wall with unit outward normal `normal`.
-/// Requires `vel · normal < 0`.
+/// `vel` (m/s) and spin `omega` (rad/s, ω_z counter-clockwise positive) at a wall with unit
+/// outward normal `normal`.
+///
+/// Requires `vel · normal < 0` (approaching). A caller that breaks this gets a safe answer, not
+/// a panic: the normal component is taken as `v1 = −|vel · normal|` (the mirrored, approaching
+/// velocity), so the rebound still leaves the wall; a purely tangential `vel` is a grazing
+/// impact with β = 0 (then v2 = 0). The record's `v1` is the value used.
+///
+/// The rebound normal velocity is `v2 = a_n |v1| ≥ 0`: it never points into the wall. It is 0
+/// only when a_n is 0 (a user constant clamped to 0) or v1 = 0; the tracker treats a tiny v2 as
+/// deposition. `radius` must be > 0 (`|radius|`, floored at 1e-30 m, is used).
+///
+/// Allocation-free; finite output for every finite input with |vel| < 1e150 m/s.
+#[inline]
 pub fn collide(
-    _model: &ImpactModel,
-    _material: &Material,
-    _vel: Vec2,
-    _omega: f64,
-    _normal: Vec2,
-    _radius: f64,
+    model: &ImpactModel,
+    material: &Material,
+    vel: Vec2,
+    omega: f64,
+    normal: Vec2,
+    radius: f64,
 ) -> Collision {
-    todo!("impact::collide")
+    let frame = WallFrame::new(vel, normal);
+    let local = frame.to_local(vel, omega);
+    let r = radius.abs().max(MIN_RADIUS);
+    let inc = Incoming::new(local.u, -local.v.abs(), local.omega, r);
+    let out = models::apply(model, material, &inc);
+    let (a_et, a_er, a_e) = energy::energy_restitution(
+        inc.u1,
+        inc.v1,
+        inc.omega1 * r,
+        out.u2,
+        out.v2,
+        out.omega2 * r,
+    );
+    let (vel_out, omega_out) =
+        frame.to_global(LocalState { u: out.u2, v: out.v2, omega: out.omega2 });
+    Collision {
+        vel: vel_out,
+        omega: omega_out,
+        record: ImpactRecord {
+            speed_in: inc.speed,
+            angle: inc.beta,
+            a_n: out.a_n,
+            a_tau: out.a_tau,
+            regime: out.regime,
+            alpha_l: out.alpha_l,
+            omega_in: omega,
+            omega_out,
+            u1: inc.u1,
+            v1: inc.v1,
+            u2: out.u2,
+            v2: out.v2,
+            a_et,
+            a_er,
+            a_e,
+            contact_reversed: out.contact_reversed,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for (i, n) in ImpactModel::NAMES.iter().enumerate() {
+            let m = ImpactModel::from_name(n).unwrap();
+            assert_eq!(m.name(), *n);
+            assert_eq!(ImpactModel::NAMES.iter().position(|x| x == n), Some(i));
+        }
+        assert!(ImpactModel::from_name("newton").is_none());
+        assert_eq!(Regime::Stick.code(), 1);
+        assert_eq!(Regime::HardSphereSlide.code(), 3);
+        assert_eq!(Regime::Slip.name(), "slip");
+    }
+
+    #[test]
+    fn receding_velocity_is_handled_as_its_mirror() {
+        let n = Vec2::new(0.0, 1.0);
+        let m = Material::steel();
+        let a = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(3.0, -4.0), 10.0, n, 1e-4);
+        let b = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(3.0, 4.0), 10.0, n, 1e-4);
+        assert_eq!(a.vel, b.vel);
+        assert_eq!(a.omega, b.omega);
+        assert!(b.vel.y > 0.0);
+        // Purely tangential: grazing, β = 0, a_τ clamps to 1, nothing changes, v2 = 0.
+        let g = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(3.0, 0.0), 10.0, n, 1e-4);
+        assert_eq!(g.record.angle, 0.0);
+        assert_eq!(g.vel, Vec2::new(3.0, 0.0));
+        assert!((g.omega - 10.0).abs() < 1e-12);
+        // At rest and not spinning: zeros, no NaN.
+        let z = collide(&ImpactModel::Tsirkunov, &m, Vec2::zeros(), 0.0, n, 1e-4);
+        assert_eq!(z.vel, Vec2::zeros());
+        assert_eq!((z.record.a_e, z.omega), (0.0, 0.0));
+    }
 }
