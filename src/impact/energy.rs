@@ -15,7 +15,14 @@ pub fn specific_energy(u: f64, v: f64, omega_r: f64) -> f64 {
 /// rim speed `w1r` = ω1 r) and after (`u2`, `v2`, `w2r`), all in m/s.
 /// If the incoming energy is zero (particle at rest, not spinning) all three are 0.
 #[inline]
-pub fn energy_restitution(u1: f64, v1: f64, w1r: f64, u2: f64, v2: f64, w2r: f64) -> (f64, f64, f64) {
+pub fn energy_restitution(
+    u1: f64,
+    v1: f64,
+    w1r: f64,
+    u2: f64,
+    v2: f64,
+    w2r: f64,
+) -> (f64, f64, f64) {
     let e1 = specific_energy(u1, v1, w1r);
     let inv = if e1 > 0.0 { 1.0 / e1 } else { 0.0 };
     let a_et = (u2 * u2 + v2 * v2) * inv;
@@ -35,13 +42,19 @@ mod tests {
         // Rolling without translation change: rotational share (2/5) w² / (u²+v²).
         let (_, er, _) = energy_restitution(3.0, -4.0, 0.0, 0.0, 0.0, 5.0);
         assert!((er - 0.4).abs() < 1e-15);
-        assert_eq!(energy_restitution(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0));
+        assert_eq!(
+            energy_restitution(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0)
+        );
     }
 
     #[test]
     fn sphere_inertia_is_two_fifths() {
         // J ω² / (m r²ω²) = 2/5 for a solid sphere: check against mass properties of state.rs.
-        let p = crate::state::ParticleProps { diameter: 1e-4, density: 3950.0 };
+        let p = crate::state::ParticleProps {
+            diameter: 1e-4,
+            density: 3950.0,
+        };
         let ratio = p.inertia() / (p.mass() * p.radius() * p.radius());
         assert!((ratio - 0.4).abs() < 1e-14);
     }

@@ -50,8 +50,7 @@ pub fn eq7(u1: f64, v1: f64, omega1: f64, r: f64, a_n: f64, kappa: f64, alpha: f
     let b = kappa * v1 * (a_n + 1.0) * two_a * 0.5;
     let em1 = b.exp_m1(); // E − 1
     let g = expm1_minus_x(b); // −(1 − E + B)
-    let u2 = (u1 * (two_a + 2.0 * em1) + 2.0 * omega1 * r * em1
-        - 10.0 * sa * g / (two_a * kappa))
+    let u2 = (u1 * (two_a + 2.0 * em1) + 2.0 * omega1 * r * em1 - 10.0 * sa * g / (two_a * kappa))
         / two_a;
     let omega2 = ((u1 / r) * a * em1
         + omega1 * (two_a + a * em1)
@@ -177,7 +176,9 @@ mod tests {
 
     #[test]
     fn expm1_minus_x_is_accurate_both_sides_of_the_switch() {
-        for &x in &[1e-150, 1e-8, -1e-5, 0.0999, -0.0999, 0.1, -0.1, 0.5, -3.0, -700.0] {
+        for &x in &[
+            1e-150, 1e-8, -1e-5, 0.0999, -0.0999, 0.1, -0.1, 0.5, -3.0, -700.0,
+        ] {
             let got = expm1_minus_x(x);
             // Reference: long Taylor series for small x, direct formula for large.
             let refv = if x.abs() < 0.6 {
@@ -298,8 +299,14 @@ mod tests {
 
     #[test]
     fn alpha_of_kappa_reports_domain_and_missing_roots() {
-        assert_eq!(alpha_of_kappa(0.0, 200.0, 0.4, 0.6, 0.5), Err(AlphaError::Domain));
-        assert_eq!(alpha_of_kappa(1.0, 200.0, 0.0, 0.6, 0.5), Err(AlphaError::Domain));
+        assert_eq!(
+            alpha_of_kappa(0.0, 200.0, 0.4, 0.6, 0.5),
+            Err(AlphaError::Domain)
+        );
+        assert_eq!(
+            alpha_of_kappa(1.0, 200.0, 0.0, 0.6, 0.5),
+            Err(AlphaError::Domain)
+        );
         // κ → 0: no friction, eq. (7) gives u2 ≈ u1 for every α, so a_τ = 0.5 is out of reach.
         let r = alpha_of_kappa(1e-6, 200.0, 0.4, 0.6, 0.5);
         assert_eq!(r, Err(AlphaError::NoRoot));

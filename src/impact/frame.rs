@@ -36,14 +36,22 @@ impl WallFrame {
     pub fn new(vel: Vec2, normal: Vec2) -> Self {
         let t0 = Vec2::new(normal.y, -normal.x);
         let s = if vel.dot(&t0) < 0.0 { -1.0 } else { 1.0 };
-        Self { n: normal, t: t0 * s, s }
+        Self {
+            n: normal,
+            t: t0 * s,
+            s,
+        }
     }
 
     /// Global velocity `vel` (m/s) and spin `omega_z` (rad/s, counter-clockwise positive) in this
     /// frame.
     #[inline]
     pub fn to_local(&self, vel: Vec2, omega_z: f64) -> LocalState {
-        LocalState { u: vel.dot(&self.t), v: vel.dot(&self.n), omega: self.s * omega_z }
+        LocalState {
+            u: vel.dot(&self.t),
+            v: vel.dot(&self.n),
+            omega: self.s * omega_z,
+        }
     }
 
     /// Back to global: velocity `u·t + v·n` and spin `ω_z = s·ω_local`.

@@ -80,7 +80,9 @@ impl ImpactModel {
         Some(match name {
             "tsirkunov" => Self::Tsirkunov,
             "tsirkunov-simplified" => Self::TsirkunovSimplified,
-            "classical" => Self::Classical { restitution: Self::DEFAULT_RESTITUTION },
+            "classical" => Self::Classical {
+                restitution: Self::DEFAULT_RESTITUTION,
+            },
             "restitution-no-spin" => Self::RestitutionNoSpin,
             "momentum-spin" => Self::MomentumSpin,
             "hard-sphere" => Self::HardSphere {
@@ -233,8 +235,11 @@ pub fn collide(
         out.v2,
         out.omega2 * r,
     );
-    let (vel_out, omega_out) =
-        frame.to_global(LocalState { u: out.u2, v: out.v2, omega: out.omega2 });
+    let (vel_out, omega_out) = frame.to_global(LocalState {
+        u: out.u2,
+        v: out.v2,
+        omega: out.omega2,
+    });
     Collision {
         vel: vel_out,
         omega: omega_out,
@@ -280,13 +285,34 @@ mod tests {
     fn receding_velocity_is_handled_as_its_mirror() {
         let n = Vec2::new(0.0, 1.0);
         let m = Material::steel();
-        let a = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(3.0, -4.0), 10.0, n, 1e-4);
-        let b = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(3.0, 4.0), 10.0, n, 1e-4);
+        let a = collide(
+            &ImpactModel::Tsirkunov,
+            &m,
+            Vec2::new(3.0, -4.0),
+            10.0,
+            n,
+            1e-4,
+        );
+        let b = collide(
+            &ImpactModel::Tsirkunov,
+            &m,
+            Vec2::new(3.0, 4.0),
+            10.0,
+            n,
+            1e-4,
+        );
         assert_eq!(a.vel, b.vel);
         assert_eq!(a.omega, b.omega);
         assert!(b.vel.y > 0.0);
         // Purely tangential: grazing, β = 0, a_τ clamps to 1, nothing changes, v2 = 0.
-        let g = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(3.0, 0.0), 10.0, n, 1e-4);
+        let g = collide(
+            &ImpactModel::Tsirkunov,
+            &m,
+            Vec2::new(3.0, 0.0),
+            10.0,
+            n,
+            1e-4,
+        );
         assert_eq!(g.record.angle, 0.0);
         assert_eq!(g.vel, Vec2::new(3.0, 0.0));
         assert!((g.omega - 10.0).abs() < 1e-12);

@@ -90,12 +90,16 @@ pub fn tsirkunov(inc: &Incoming, mat: &Material, simplified: bool) -> Outgoing {
         (K_SIMPLIFIED, 0.0)
     } else {
         // Always Some for a_τ ≤ 5/7 (the constant term is ≤ 0, the roots are real).
-        let z = tsirkunov::limit_half_angle_tan(a_n, a_tau, inc.sin_beta, inc.cos_beta)
-            .unwrap_or(0.0);
+        let z =
+            tsirkunov::limit_half_angle_tan(a_n, a_tau, inc.sin_beta, inc.cos_beta).unwrap_or(0.0);
         (tsirkunov::k_from_z(z), 2.0 * z.atan())
     };
     let (u2, omega2) = tsirkunov::stick(a_tau, k, inc.u1, inc.omega1, inc.r);
-    Outgoing { regime: Regime::Stick, alpha_l, ..Outgoing::plain(u2, v2, omega2, a_n, a_tau) }
+    Outgoing {
+        regime: Regime::Stick,
+        alpha_l,
+        ..Outgoing::plain(u2, v2, omega2, a_n, a_tau)
+    }
 }
 
 /// Newton's model: `v2 = −ε v1`, `u2 = u1`, `ω2 = ω1` (ε clamped to [0, 1]).
@@ -141,14 +145,21 @@ pub fn hard_sphere(inc: &Incoming, restitution: f64, friction: f64) -> Outgoing 
     let p = mu * (1.0 + e) * (-inc.v1); // friction impulse per unit mass at full slide
     let s1 = u1 + r * w1;
     let (u2, omega2, regime) = if s1.abs() <= 3.5 * p {
-        ((5.0 * u1 - 2.0 * r * w1) / 7.0, (2.0 * w1 - 5.0 * u1 / r) / 7.0, Regime::HardSphereStick)
+        (
+            (5.0 * u1 - 2.0 * r * w1) / 7.0,
+            (2.0 * w1 - 5.0 * u1 / r) / 7.0,
+            Regime::HardSphereStick,
+        )
     } else {
         let sg = s1.signum();
         (u1 - p * sg, w1 - 2.5 * p * sg / r, Regime::HardSphereSlide)
     };
     let a_tau = if u1 > 0.0 { u2 / u1 } else { 0.0 };
     let a_tau = if a_tau.is_finite() { a_tau } else { 0.0 };
-    Outgoing { regime, ..Outgoing::plain(u2, -e * inc.v1, omega2, e, a_tau) }
+    Outgoing {
+        regime,
+        ..Outgoing::plain(u2, -e * inc.v1, omega2, e, a_tau)
+    }
 }
 
 /// Dispatch on `model`.
@@ -160,7 +171,10 @@ pub fn apply(model: &ImpactModel, mat: &Material, inc: &Incoming) -> Outgoing {
         ImpactModel::Classical { restitution } => classical(inc, restitution),
         ImpactModel::RestitutionNoSpin => restitution_no_spin(inc, mat),
         ImpactModel::MomentumSpin => momentum_spin(inc, mat),
-        ImpactModel::HardSphere { restitution, friction } => hard_sphere(inc, restitution, friction),
+        ImpactModel::HardSphere {
+            restitution,
+            friction,
+        } => hard_sphere(inc, restitution, friction),
     }
 }
 
@@ -209,7 +223,9 @@ mod tests {
         let i2 = Incoming::new(u1, v1, w1 * (1.0 + 1e-9), r);
         let slide = hard_sphere(&i2, e, mu);
         assert_eq!(slide.regime, Regime::HardSphereSlide);
-        assert!((slide.u2 - stick.u2).abs() < 1e-6 && (slide.omega2 - stick.omega2).abs() * r < 1e-6);
+        assert!(
+            (slide.u2 - stick.u2).abs() < 1e-6 && (slide.omega2 - stick.omega2).abs() * r < 1e-6
+        );
         // Stick: rolling contact after.
         let i3 = Incoming::new(u1, v1, 0.0, r);
         let o = hard_sphere(&i3, e, 10.0);

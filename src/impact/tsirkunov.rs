@@ -96,9 +96,12 @@ mod tests {
 
     #[test]
     fn z_solves_eq10_and_is_the_small_root() {
-        for &(a_n, a_tau, beta) in
-            &[(0.6, 0.55, 0.44), (0.9, 0.2, 1.2), (0.1, 0.7, 0.05), (1.0, 0.0, 1.5)]
-        {
+        for &(a_n, a_tau, beta) in &[
+            (0.6, 0.55, 0.44),
+            (0.9, 0.2, 1.2),
+            (0.1, 0.7, 0.05),
+            (1.0, 0.0, 1.5),
+        ] {
             let (sb, cb) = f64::sin_cos(beta);
             let z = limit_half_angle_tan(a_n, a_tau, sb, cb).unwrap();
             let a = 5.0 - 3.0 * a_tau;
