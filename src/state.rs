@@ -41,12 +41,7 @@ impl ParticleState {
     /// The state at time `t` from an integrator 5-vector.
     #[inline]
     pub fn from_vec(t: f64, y: &StateVec) -> Self {
-        Self {
-            t,
-            pos: Point2::new(y[0], y[1]),
-            vel: Vec2::new(y[2], y[3]),
-            omega: y[4],
-        }
+        Self { t, pos: Point2::new(y[0], y[1]), vel: Vec2::new(y[2], y[3]), omega: y[4] }
     }
 
     /// Whether every component is finite.
@@ -98,10 +93,7 @@ mod tests {
 
     #[test]
     fn inertia_of_a_sphere_is_two_fifths_m_r_squared() {
-        let p = ParticleProps {
-            diameter: 1e-4,
-            density: 3950.0,
-        };
+        let p = ParticleProps { diameter: 1e-4, density: 3950.0 };
         let r = p.radius();
         assert!((p.inertia() - 0.4 * p.mass() * r * r).abs() <= 1e-15 * p.inertia());
         assert!((p.tau_omega(1.8e-5) / p.tau_p(1.8e-5) - 0.3).abs() < 1e-14);
@@ -109,12 +101,7 @@ mod tests {
 
     #[test]
     fn state_round_trips_through_the_vector() {
-        let s = ParticleState {
-            t: 1.5,
-            pos: Point2::new(1.0, 2.0),
-            vel: Vec2::new(3.0, 4.0),
-            omega: 5.0,
-        };
+        let s = ParticleState { t: 1.5, pos: Point2::new(1.0, 2.0), vel: Vec2::new(3.0, 4.0), omega: 5.0 };
         assert_eq!(ParticleState::from_vec(1.5, &s.to_vec()), s);
     }
 }

@@ -12,11 +12,7 @@ pub enum IntegratorKind {
     Rk4 { step: f64 },
     /// Dormand–Prince 5(4) with error control and 4th-order dense output.
     /// The error of component i is measured against `atol[i] + rtol·|y_i|`.
-    Dopri5 {
-        rtol: f64,
-        atol: StateVec,
-        max_step: f64,
-    },
+    Dopri5 { rtol: f64, atol: StateVec, max_step: f64 },
     /// Exponential integrator (ETD2): exact for linear drag in uniform flow, stable for any
     /// step/τ ratio. Fixed step (s).
     Exponential { step: f64 },
