@@ -9,7 +9,9 @@
 //!
 //! Run: `cargo bench --bench impacts`.
 
-use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
+use criterion::{
+    BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
+};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rayon::prelude::*;
@@ -41,7 +43,11 @@ fn draw(n: usize) -> Vec<Impact> {
             let normal = Vec2::new(theta.cos(), theta.sin());
             let t = Vec2::new(normal.y, -normal.x) * flip;
             let vel = t * (speed * beta.cos()) - normal * (speed * beta.sin());
-            Impact { vel, omega: spin_ratio * speed / RADIUS, normal }
+            Impact {
+                vel,
+                omega: spin_ratio * speed / RADIUS,
+                normal,
+            }
         })
         .collect()
 }
@@ -78,9 +84,16 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(8))
         .throughput(Throughput::Elements(N as u64));
     for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("rayon pool");
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("rayon pool");
         g.bench_with_input(BenchmarkId::new("threads", threads), &threads, |b, _| {
-            b.iter(|| pool.install(|| black_box(run_par(&ImpactModel::Tsirkunov, &mats, black_box(&data)))))
+            b.iter(|| {
+                pool.install(|| {
+                    black_box(run_par(&ImpactModel::Tsirkunov, &mats, black_box(&data)))
+                })
+            })
         });
     }
     g.finish();
@@ -94,7 +107,9 @@ fn bench(c: &mut Criterion) {
         .throughput(Throughput::Elements(sub.len() as u64));
     for name in ImpactModel::NAMES {
         let model = ImpactModel::from_name(name).expect("known model");
-        g.bench_function(*name, |b| b.iter(|| black_box(run_chunk(&model, &mats, 0, black_box(sub)))));
+        g.bench_function(*name, |b| {
+            b.iter(|| black_box(run_chunk(&model, &mats, 0, black_box(sub))))
+        });
     }
     g.finish();
 }

@@ -6,7 +6,9 @@
 //! - Fig. 4: a_et, a_er, a_e against β for ω1 = 0, r = 1e-4 m (`--radius`), steel by default.
 
 use super::CliResult;
-use crate::impact::{BUILTIN_MATERIALS, ImpactModel, Material, alpha_limit, alpha_of_kappa, collide};
+use crate::impact::{
+    BUILTIN_MATERIALS, ImpactModel, Material, alpha_limit, alpha_of_kappa, collide,
+};
 use crate::state::Vec2;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
@@ -63,19 +65,36 @@ struct PlotSpec {
     x_log: bool,
 }
 
-const COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];
+const COLORS: [RGBColor; 3] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+];
 
-fn material_list(arg: &Option<String>, default_all: bool) -> Result<Vec<(&'static str, Material)>, String> {
+fn material_list(
+    arg: &Option<String>,
+    default_all: bool,
+) -> Result<Vec<(&'static str, Material)>, String> {
     match arg {
         Some(name) => {
-            let found = BUILTIN_MATERIALS.iter().find(|m| *m == name).ok_or_else(|| {
-                format!("--material: unknown material '{name}'; expected one of {}", BUILTIN_MATERIALS.join(", "))
-            })?;
-            Ok(vec![(found, Material::builtin(found).unwrap_or_else(Material::steel))])
+            let found = BUILTIN_MATERIALS
+                .iter()
+                .find(|m| *m == name)
+                .ok_or_else(|| {
+                    format!(
+                        "--material: unknown material '{name}'; expected one of {}",
+                        BUILTIN_MATERIALS.join(", ")
+                    )
+                })?;
+            Ok(vec![(
+                found,
+                Material::builtin(found).unwrap_or_else(Material::steel),
+            )])
         }
-        None if default_all => {
-            Ok(BUILTIN_MATERIALS.iter().filter_map(|n| Material::builtin(n).map(|m| (*n, m))).collect())
-        }
+        None if default_all => Ok(BUILTIN_MATERIALS
+            .iter()
+            .filter_map(|n| Material::builtin(n).map(|m| (*n, m)))
+            .collect()),
         None => Ok(vec![("steel", Material::steel())]),
     }
 }
@@ -83,19 +102,31 @@ fn material_list(arg: &Option<String>, default_all: bool) -> Result<Vec<(&'stati
 /// Run `ricochet curves`.
 pub fn run(args: &CurvesArgs) -> CliResult {
     if !(args.speed.is_finite() && args.speed > 0.0) {
-        return Err(format!("--speed: {} m/s; the speed must be a finite number > 0", args.speed).into());
+        return Err(format!(
+            "--speed: {} m/s; the speed must be a finite number > 0",
+            args.speed
+        )
+        .into());
     }
     let (table, series, spec) = match args.figure {
         2 => {
             if !(args.angle.is_finite() && args.angle > 0.0 && args.angle < 90.0) {
                 return Err(format!("--angle: {}° is outside (0, 90)", args.angle).into());
             }
-            fig2(&material_list(&args.material, true)?, args.speed, args.angle)?
+            fig2(
+                &material_list(&args.material, true)?,
+                args.speed,
+                args.angle,
+            )?
         }
         3 => fig3(&material_list(&args.material, true)?, args.speed),
         4 => {
             if !(args.radius.is_finite() && args.radius > 0.0) {
-                return Err(format!("--radius: {} m; the radius must be a finite number > 0", args.radius).into());
+                return Err(format!(
+                    "--radius: {} m; the radius must be a finite number > 0",
+                    args.radius
+                )
+                .into());
             }
             let m = material_list(&args.material, false)?;
             fig4(m[0], args.speed, args.radius)
@@ -104,15 +135,22 @@ pub fn run(args: &CurvesArgs) -> CliResult {
     };
     write_table(&table, args.csv.as_deref())?;
     if let Some(p) = &args.plot {
-        plot(p, &spec, &series).map_err(|e| format!("{}: cannot draw the plot: {e}", p.display()))?;
+        plot(p, &spec, &series)
+            .map_err(|e| format!("{}: cannot draw the plot: {e}", p.display()))?;
     }
     Ok(())
 }
 
 /// Fig. 2: α(κ) at V1, β for each material, with the asymptote α_l.
-fn fig2(mats: &[(&str, Material)], speed: f64, angle_deg: f64) -> Result<(Table, Vec<Series>, PlotSpec), String> {
+fn fig2(
+    mats: &[(&str, Material)],
+    speed: f64,
+    angle_deg: f64,
+) -> Result<(Table, Vec<Series>, PlotSpec), String> {
     let beta = angle_deg.to_radians();
-    let kappas: Vec<f64> = (0..=80).map(|i| 10f64.powf(-2.0 + 0.05 * i as f64)).collect();
+    let kappas: Vec<f64> = (0..=80)
+        .map(|i| 10f64.powf(-2.0 + 0.05 * i as f64))
+        .collect();
     let mut header = vec!["kappa_s_per_m".to_string()];
     let mut cols = vec![];
     let mut series = vec![];
@@ -121,10 +159,16 @@ fn fig2(mats: &[(&str, Material)], speed: f64, angle_deg: f64) -> Result<(Table,
     for (i, (name, m)) in mats.iter().enumerate() {
         let (a_n, a_tau) = (m.a_n(speed, beta), m.a_tau(beta));
         header.push(format!("alpha_{name}_rad"));
-        let col: Vec<Option<f64>> =
-            kappas.iter().map(|&k| alpha_of_kappa(k, speed, beta, a_n, a_tau).ok()).collect();
+        let col: Vec<Option<f64>> = kappas
+            .iter()
+            .map(|&k| alpha_of_kappa(k, speed, beta, a_n, a_tau).ok())
+            .collect();
         let al = alpha_limit(speed, beta, a_n, a_tau);
-        let pts: Vec<(f64, f64)> = kappas.iter().zip(&col).filter_map(|(k, a)| a.map(|a| (*k, a))).collect();
+        let pts: Vec<(f64, f64)> = kappas
+            .iter()
+            .zip(&col)
+            .filter_map(|(k, a)| a.map(|a| (*k, a)))
+            .collect();
         if pts.is_empty() {
             return Err(format!(
                 "eq. (8) has no root for {name} at V1 = {speed} m/s, β = {angle_deg}° (a_τ = {a_tau:.3})"
@@ -134,7 +178,12 @@ fn fig2(mats: &[(&str, Material)], speed: f64, angle_deg: f64) -> Result<(Table,
             y_max = y_max.max(p.1);
             y_min = y_min.min(p.1);
         }
-        series.push(Series { label: name.to_string(), points: pts, color: COLORS[i % 3], dashed: false });
+        series.push(Series {
+            label: name.to_string(),
+            points: pts,
+            color: COLORS[i % 3],
+            dashed: false,
+        });
         if let Some(al) = al {
             y_min = y_min.min(al);
             series.push(Series {
@@ -149,7 +198,11 @@ fn fig2(mats: &[(&str, Material)], speed: f64, angle_deg: f64) -> Result<(Table,
         cols.push(col);
     }
     let mut rows = vec![];
-    for (j, k) in kappas.iter().chain(std::iter::once(&f64::INFINITY)).enumerate() {
+    for (j, k) in kappas
+        .iter()
+        .chain(std::iter::once(&f64::INFINITY))
+        .enumerate()
+    {
         let mut row = vec![Some(*k)];
         row.extend(cols.iter().map(|c| c[j]));
         rows.push(row);
@@ -178,7 +231,11 @@ fn fig3(mats: &[(&str, Material)], speed: f64) -> (Table, Vec<Series>, PlotSpec)
         let col: Vec<Option<f64>> = betas
             .iter()
             .map(|&bd| {
-                let b = if bd == 90.0 { std::f64::consts::FRAC_PI_2 } else { bd.to_radians() };
+                let b = if bd == 90.0 {
+                    std::f64::consts::FRAC_PI_2
+                } else {
+                    bd.to_radians()
+                };
                 let a_tau = m.a_tau(b);
                 if a_tau > 5.0 / 7.0 {
                     return None;
@@ -186,7 +243,11 @@ fn fig3(mats: &[(&str, Material)], speed: f64) -> (Table, Vec<Series>, PlotSpec)
                 alpha_limit(speed, b, m.a_n(speed, b), a_tau)
             })
             .collect();
-        let pts: Vec<(f64, f64)> = betas.iter().zip(&col).filter_map(|(b, a)| a.map(|a| (*b, a))).collect();
+        let pts: Vec<(f64, f64)> = betas
+            .iter()
+            .zip(&col)
+            .filter_map(|(b, a)| a.map(|a| (*b, a)))
+            .collect();
         let beta_star = pts.first().map_or(f64::NAN, |p| p.0);
         for p in &pts {
             y_max = y_max.max(p.1);
@@ -202,7 +263,11 @@ fn fig3(mats: &[(&str, Material)], speed: f64) -> (Table, Vec<Series>, PlotSpec)
     let rows = betas
         .iter()
         .enumerate()
-        .map(|(j, b)| std::iter::once(Some(*b)).chain(cols.iter().map(|c| c[j])).collect())
+        .map(|(j, b)| {
+            std::iter::once(Some(*b))
+                .chain(cols.iter().map(|c| c[j]))
+                .collect()
+        })
         .collect();
     let spec = PlotSpec {
         title: format!("Fig. 3: limiting angle α_l (eq. 10), V1 = {speed} m/s, stick range β ≥ β*"),
@@ -225,7 +290,14 @@ fn fig4(mat: (&str, Material), speed: f64, radius: f64) -> (Table, Vec<Series>, 
     for &bd in &betas {
         let b = bd.to_radians();
         let ux = if bd == 90.0 { 0.0 } else { speed * b.cos() };
-        let c = collide(&ImpactModel::Tsirkunov, &m, Vec2::new(ux, -speed * b.sin()), 0.0, n, radius);
+        let c = collide(
+            &ImpactModel::Tsirkunov,
+            &m,
+            Vec2::new(ux, -speed * b.sin()),
+            0.0,
+            n,
+            radius,
+        );
         let r = c.record;
         rows.push(vec![Some(bd), Some(r.a_et), Some(r.a_er), Some(r.a_e)]);
         s[0].push((bd, r.a_et));
@@ -234,32 +306,57 @@ fn fig4(mat: (&str, Material), speed: f64, radius: f64) -> (Table, Vec<Series>, 
     }
     let [et, er, e] = s;
     let series = vec![
-        Series { label: "a_et (translation)".into(), points: et, color: COLORS[0], dashed: false },
-        Series { label: "a_er (rotation)".into(), points: er, color: COLORS[1], dashed: false },
-        Series { label: "a_e (total)".into(), points: e, color: COLORS[2], dashed: false },
+        Series {
+            label: "a_et (translation)".into(),
+            points: et,
+            color: COLORS[0],
+            dashed: false,
+        },
+        Series {
+            label: "a_er (rotation)".into(),
+            points: er,
+            color: COLORS[1],
+            dashed: false,
+        },
+        Series {
+            label: "a_e (total)".into(),
+            points: e,
+            color: COLORS[2],
+            dashed: false,
+        },
     ];
     let spec = PlotSpec {
-        title: format!("Fig. 4: energy restitution, {name}, V1 = {speed} m/s, ω1 = 0, r = {radius:e} m"),
+        title: format!(
+            "Fig. 4: energy restitution, {name}, V1 = {speed} m/s, ω1 = 0, r = {radius:e} m"
+        ),
         x_label: "angle of incidence β (degrees from the wall)",
         y_label: "energy restitution coefficient (–)",
         x_range: (0.0, 90.0),
         y_range: (0.0, 1.05),
         x_log: false,
     };
-    let header = ["beta_deg", "a_et", "a_er", "a_e"].map(String::from).to_vec();
+    let header = ["beta_deg", "a_et", "a_er", "a_e"]
+        .map(String::from)
+        .to_vec();
     (Table { header, rows }, series, spec)
 }
 
 fn write_table(t: &Table, path: Option<&Path>) -> CliResult {
     let name = path.map_or("stdout".to_string(), |p| p.display().to_string());
     let sink: Box<dyn std::io::Write> = match path {
-        Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("{name}: cannot create: {e}"))?),
+        Some(p) => {
+            Box::new(std::fs::File::create(p).map_err(|e| format!("{name}: cannot create: {e}"))?)
+        }
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = csv::Writer::from_writer(sink);
-    w.write_record(&t.header).map_err(|e| format!("{name}: {e}"))?;
+    w.write_record(&t.header)
+        .map_err(|e| format!("{name}: {e}"))?;
     for row in &t.rows {
-        let cells: Vec<String> = row.iter().map(|c| c.map_or(String::new(), |x| x.to_string())).collect();
+        let cells: Vec<String> = row
+            .iter()
+            .map(|c| c.map_or(String::new(), |x| x.to_string()))
+            .collect();
         w.write_record(&cells).map_err(|e| format!("{name}: {e}"))?;
     }
     w.flush().map_err(|e| format!("{name}: {e}"))?;
@@ -273,7 +370,13 @@ fn plot(path: &Path, spec: &PlotSpec, series: &[Series]) -> PlotResult {
     root.fill(&WHITE)?;
     let (y0, y1) = spec.y_range;
     if spec.x_log {
-        draw(&root, (spec.x_range.0..spec.x_range.1).log_scale(), y0..y1, spec, series)?;
+        draw(
+            &root,
+            (spec.x_range.0..spec.x_range.1).log_scale(),
+            y0..y1,
+            spec,
+            series,
+        )?;
     } else {
         draw(&root, spec.x_range.0..spec.x_range.1, y0..y1, spec, series)?;
     }
@@ -305,7 +408,11 @@ where
         .axis_desc_style(("sans-serif", 18))
         .label_style(("sans-serif", 15))
         .x_label_formatter(&|v| {
-            if spec.x_log { format!("{v}") } else { format!("{v:.0}") }
+            if spec.x_log {
+                format!("{v}")
+            } else {
+                format!("{v:.0}")
+            }
         })
         .y_label_formatter(&|v| format!("{v:.2}"))
         .light_line_style(RGBColor(235, 235, 235))
@@ -317,9 +424,7 @@ where
             chart
                 .draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 6, style))?
                 .label(&s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 8, y)], label_style)
-                });
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], label_style));
         } else {
             chart
                 .draw_series(LineSeries::new(s.points.iter().copied(), style))?

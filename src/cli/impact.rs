@@ -16,10 +16,12 @@ pub const DEFAULT_RADIUS: f64 = 5e-5;
 
 /// Arguments of `ricochet impact`.
 #[derive(Debug, clap::Args)]
-#[command(after_help = "Restitution/friction defaults: --restitution 0.9 (classical ε, \
+#[command(
+    after_help = "Restitution/friction defaults: --restitution 0.9 (classical ε, \
 hard-sphere e), --friction 0.3 (hard-sphere μ_f).\n\nCSV mode: --input FILE with columns \
 material,model,speed,angle_deg,spin,radius (optional: restitution,friction; other columns are \
-copied); output = input columns + vx,vy,omega,a_n,a_tau,regime,alpha_l,a_et,a_er,a_e.")]
+copied); output = input columns + vx,vy,omega,a_n,a_tau,regime,alpha_l,a_et,a_er,a_e."
+)]
 pub struct ImpactArgs {
     /// Wall material: steel, copper or lead (the paper's Table 1).
     #[arg(long, default_value = "steel")]
@@ -106,7 +108,10 @@ struct InputError {
 
 impl InputError {
     fn new(field: Field, msg: impl Into<String>) -> Self {
-        Self { field, msg: msg.into() }
+        Self {
+            field,
+            msg: msg.into(),
+        }
     }
 }
 
@@ -134,51 +139,79 @@ struct Raw<'a> {
 }
 
 fn finite(field: Field, x: f64) -> Result<f64, InputError> {
-    if x.is_finite() { Ok(x) } else { Err(InputError::new(field, format!("{x} is not a finite number"))) }
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(InputError::new(
+            field,
+            format!("{x} is not a finite number"),
+        ))
+    }
 }
 
 fn validate(raw: &Raw) -> Result<Request, InputError> {
     let material = Material::builtin(raw.material).ok_or_else(|| {
         InputError::new(
             Field::Material,
-            format!("unknown material '{}'; expected one of {}", raw.material, BUILTIN_MATERIALS.join(", ")),
+            format!(
+                "unknown material '{}'; expected one of {}",
+                raw.material,
+                BUILTIN_MATERIALS.join(", ")
+            ),
         )
     })?;
     let mut model = ImpactModel::from_name(raw.model).ok_or_else(|| {
         InputError::new(
             Field::Model,
-            format!("unknown model '{}'; expected one of {}", raw.model, ImpactModel::NAMES.join(", ")),
+            format!(
+                "unknown model '{}'; expected one of {}",
+                raw.model,
+                ImpactModel::NAMES.join(", ")
+            ),
         )
     })?;
     let speed = finite(Field::Speed, raw.speed)?;
     if speed < 0.0 {
-        return Err(InputError::new(Field::Speed, format!("{speed} m/s is negative; the speed must be ≥ 0")));
+        return Err(InputError::new(
+            Field::Speed,
+            format!("{speed} m/s is negative; the speed must be ≥ 0"),
+        ));
     }
     let angle_deg = finite(Field::Angle, raw.angle_deg)?;
     if !(angle_deg > 0.0 && angle_deg <= 90.0) {
         return Err(InputError::new(
             Field::Angle,
-            format!("{angle_deg}° is outside (0, 90]; the angle is measured from the wall in degrees"),
+            format!(
+                "{angle_deg}° is outside (0, 90]; the angle is measured from the wall in degrees"
+            ),
         ));
     }
     let spin = finite(Field::Spin, raw.spin)?;
     let radius = finite(Field::Radius, raw.radius)?;
     if radius <= 0.0 {
-        return Err(InputError::new(Field::Radius, format!("{radius} m; the radius must be > 0")));
+        return Err(InputError::new(
+            Field::Radius,
+            format!("{radius} m; the radius must be > 0"),
+        ));
     }
     if let Some(e) = raw.restitution {
         let e = finite(Field::Restitution, e)?;
         if !(0.0..=1.0).contains(&e) {
-            return Err(InputError::new(Field::Restitution, format!("{e} is outside [0, 1]")));
+            return Err(InputError::new(
+                Field::Restitution,
+                format!("{e} is outside [0, 1]"),
+            ));
         }
         match &mut model {
-            ImpactModel::Classical { restitution } | ImpactModel::HardSphere { restitution, .. } => {
-                *restitution = e
-            }
+            ImpactModel::Classical { restitution }
+            | ImpactModel::HardSphere { restitution, .. } => *restitution = e,
             _ => {
                 return Err(InputError::new(
                     Field::Restitution,
-                    format!("only the classical and hard-sphere models take it, not {}", model.name()),
+                    format!(
+                        "only the classical and hard-sphere models take it, not {}",
+                        model.name()
+                    ),
                 ));
             }
         }
@@ -186,7 +219,10 @@ fn validate(raw: &Raw) -> Result<Request, InputError> {
     if let Some(mu) = raw.friction {
         let mu = finite(Field::Friction, mu)?;
         if mu < 0.0 {
-            return Err(InputError::new(Field::Friction, format!("{mu} is negative; μ_f must be ≥ 0")));
+            return Err(InputError::new(
+                Field::Friction,
+                format!("{mu} is negative; μ_f must be ≥ 0"),
+            ));
         }
         match &mut model {
             ImpactModel::HardSphere { friction, .. } => *friction = mu,
@@ -198,21 +234,40 @@ fn validate(raw: &Raw) -> Result<Request, InputError> {
             }
         }
     }
-    Ok(Request { material, model, speed, angle_deg, spin, radius })
+    Ok(Request {
+        material,
+        model,
+        speed,
+        angle_deg,
+        spin,
+        radius,
+    })
 }
 
 /// Apply the request: wall along x, normal +y, arrival moving +x and −y at β from the wall.
 fn apply(req: &Request) -> Collision {
     let beta = req.angle_deg.to_radians();
     // At β = 90° take u1 = 0 exactly (cos(π/2) is 6e-17, not 0).
-    let ux = if req.angle_deg == 90.0 { 0.0 } else { req.speed * beta.cos() };
+    let ux = if req.angle_deg == 90.0 {
+        0.0
+    } else {
+        req.speed * beta.cos()
+    };
     let vel = Vec2::new(ux, -req.speed * beta.sin());
-    collide(&req.model, &req.material, vel, req.spin, Vec2::new(0.0, 1.0), req.radius)
+    collide(
+        &req.model,
+        &req.material,
+        vel,
+        req.spin,
+        Vec2::new(0.0, 1.0),
+        req.radius,
+    )
 }
 
 /// Names of the result columns, in output order.
-const RESULT_COLUMNS: [&str; 10] =
-    ["vx", "vy", "omega", "a_n", "a_tau", "regime", "alpha_l", "a_et", "a_er", "a_e"];
+const RESULT_COLUMNS: [&str; 10] = [
+    "vx", "vy", "omega", "a_n", "a_tau", "regime", "alpha_l", "a_et", "a_er", "a_e",
+];
 
 fn result_fields(c: &Collision) -> [String; 10] {
     let r = &c.record;
@@ -251,7 +306,15 @@ pub fn run(args: &ImpactArgs) -> CliResult {
     if args.json {
         writeln!(out, "{}", json(&req, &args.material, &c))?;
     } else {
-        write!(out, "{}", Human { req: &req, material: &args.material, c: &c })?;
+        write!(
+            out,
+            "{}",
+            Human {
+                req: &req,
+                material: &args.material,
+                c: &c
+            }
+        )?;
     }
     Ok(())
 }
@@ -292,10 +355,16 @@ impl fmt::Display for Human<'_> {
         let (q, c, r) = (self.req, self.c, &self.c.record);
         writeln!(f, "model {} on {}", q.model.name(), self.material)?;
         match q.model {
-            ImpactModel::Classical { restitution } => writeln!(f, "  restitution ε = {restitution}")?,
-            ImpactModel::HardSphere { restitution, friction } => {
-                writeln!(f, "  restitution e = {restitution}, friction μ_f = {friction}")?
+            ImpactModel::Classical { restitution } => {
+                writeln!(f, "  restitution ε = {restitution}")?
             }
+            ImpactModel::HardSphere {
+                restitution,
+                friction,
+            } => writeln!(
+                f,
+                "  restitution e = {restitution}, friction μ_f = {friction}"
+            )?,
             _ => {}
         }
         writeln!(
@@ -309,12 +378,24 @@ impl fmt::Display for Human<'_> {
         writeln!(f, "a_n     = {:.6}", r.a_n)?;
         writeln!(f, "a_tau   = {:.6}", r.a_tau)?;
         writeln!(f, "regime  = {}", r.regime.name())?;
-        writeln!(f, "alpha_l = {:.6} rad ({:.3}°)", r.alpha_l, r.alpha_l.to_degrees())?;
-        writeln!(f, "a_et    = {:.6} (translational energy restitution)", r.a_et)?;
+        writeln!(
+            f,
+            "alpha_l = {:.6} rad ({:.3}°)",
+            r.alpha_l,
+            r.alpha_l.to_degrees()
+        )?;
+        writeln!(
+            f,
+            "a_et    = {:.6} (translational energy restitution)",
+            r.a_et
+        )?;
         writeln!(f, "a_er    = {:.6} (rotational energy restitution)", r.a_er)?;
         writeln!(f, "a_e     = {:.6} (total energy restitution)", r.a_e)?;
         if r.contact_reversed {
-            writeln!(f, "warning: the contact point's velocity reversed (the momentum-spin paradox)")?;
+            writeln!(
+                f,
+                "warning: the contact point's velocity reversed (the momentum-spin paradox)"
+            )?;
         }
         Ok(())
     }
@@ -327,9 +408,19 @@ fn run_csv(input: &Path, output: Option<&Path>) -> CliResult {
         .trim(csv::Trim::All)
         .from_path(input)
         .map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let headers = rdr.headers().map_err(|e| format!("{file}: cannot read the header: {e}"))?.clone();
+    let headers = rdr
+        .headers()
+        .map_err(|e| format!("{file}: cannot read the header: {e}"))?
+        .clone();
     let col = |f: Field| headers.iter().position(|h| h == f.column());
-    let required = [Field::Material, Field::Model, Field::Speed, Field::Angle, Field::Spin, Field::Radius];
+    let required = [
+        Field::Material,
+        Field::Model,
+        Field::Speed,
+        Field::Angle,
+        Field::Spin,
+        Field::Radius,
+    ];
     let mut idx = [0usize; 6];
     for (i, f) in required.iter().enumerate() {
         idx[i] = col(*f).ok_or_else(|| {
@@ -350,7 +441,9 @@ fn run_csv(input: &Path, output: Option<&Path>) -> CliResult {
         let at = |f: Field| format!("{file}: row {row} (line {line}), column '{}'", f.column());
         let text = |i: usize| rec.get(i).unwrap_or("");
         let num = |i: usize, f: Field| -> Result<f64, String> {
-            text(i).parse::<f64>().map_err(|_| format!("{}: '{}' is not a number", at(f), text(i)))
+            text(i)
+                .parse::<f64>()
+                .map_err(|_| format!("{}: '{}' is not a number", at(f), text(i)))
         };
         let opt = |i: Option<usize>, f: Field| -> Result<Option<f64>, String> {
             match i.map(text) {
@@ -375,17 +468,21 @@ fn run_csv(input: &Path, output: Option<&Path>) -> CliResult {
         rows.push(fields);
     }
     let sink: Box<dyn Write> = match output {
-        Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("{}: cannot create: {e}", p.display()))?),
+        Some(p) => Box::new(
+            std::fs::File::create(p).map_err(|e| format!("{}: cannot create: {e}", p.display()))?,
+        ),
         None => Box::new(std::io::stdout().lock()),
     };
     let out_name = output.map_or("stdout".to_string(), |p| p.display().to_string());
     let mut wtr = csv::Writer::from_writer(sink);
     let mut head: Vec<&str> = headers.iter().collect();
     head.extend(RESULT_COLUMNS);
-    wtr.write_record(&head).map_err(|e| format!("{out_name}: {e}"))?;
+    wtr.write_record(&head)
+        .map_err(|e| format!("{out_name}: {e}"))?;
 
     for fields in &rows {
-        wtr.write_record(fields).map_err(|e| format!("{out_name}: {e}"))?;
+        wtr.write_record(fields)
+            .map_err(|e| format!("{out_name}: {e}"))?;
     }
     wtr.flush().map_err(|e| format!("{out_name}: {e}"))?;
     Ok(())
@@ -417,10 +514,25 @@ mod tests {
         assert_eq!(e.field, Field::Model);
         assert!(e.msg.contains("hard-sphere"));
         for a in [0.0, -5.0, 90.5, f64::NAN] {
-            assert_eq!(validate(&raw("steel", "tsirkunov", 1.0, a)).unwrap_err().field, Field::Angle);
+            assert_eq!(
+                validate(&raw("steel", "tsirkunov", 1.0, a))
+                    .unwrap_err()
+                    .field,
+                Field::Angle
+            );
         }
-        assert_eq!(validate(&raw("steel", "tsirkunov", -1.0, 10.0)).unwrap_err().field, Field::Speed);
-        assert_eq!(validate(&raw("steel", "tsirkunov", f64::INFINITY, 10.0)).unwrap_err().field, Field::Speed);
+        assert_eq!(
+            validate(&raw("steel", "tsirkunov", -1.0, 10.0))
+                .unwrap_err()
+                .field,
+            Field::Speed
+        );
+        assert_eq!(
+            validate(&raw("steel", "tsirkunov", f64::INFINITY, 10.0))
+                .unwrap_err()
+                .field,
+            Field::Speed
+        );
         let mut r = raw("steel", "tsirkunov", 1.0, 10.0);
         r.radius = -1.0;
         assert_eq!(validate(&r).unwrap_err().field, Field::Radius);
@@ -433,7 +545,13 @@ mod tests {
         let mut r = raw("steel", "hard-sphere", 1.0, 10.0);
         (r.restitution, r.friction) = (Some(0.5), Some(0.2));
         let q = validate(&r).unwrap();
-        assert_eq!(q.model, ImpactModel::HardSphere { restitution: 0.5, friction: 0.2 });
+        assert_eq!(
+            q.model,
+            ImpactModel::HardSphere {
+                restitution: 0.5,
+                friction: 0.2
+            }
+        );
     }
 
     #[test]
