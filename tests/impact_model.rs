@@ -497,3 +497,90 @@ proptest! {
         }
     }
 }
+
+// ---------------------------------------------------------------- the command line
+
+fn ricochet(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_ricochet"))
+        .args(args)
+        .output()
+        .expect("run ricochet")
+}
+
+#[test]
+fn cli_impact_json_matches_the_library() {
+    let out = ricochet(&[
+        "impact",
+        "--material",
+        "copper",
+        "--speed",
+        "150",
+        "--angle",
+        "40",
+        "--spin",
+        "-3e5",
+        "--radius",
+        "1e-4",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "vx", "vy", "omega", "a_n", "a_tau", "regime", "alpha_l", "a_et", "a_er", "a_e",
+    ] {
+        assert!(v.get(k).is_some(), "missing key {k}");
+    }
+    let b = 40f64.to_radians();
+    let c = collide(
+        &ImpactModel::Tsirkunov,
+        &Material::copper(),
+        Vec2::new(150.0 * b.cos(), -150.0 * b.sin()),
+        -3e5,
+        Vec2::new(0.0, 1.0),
+        1e-4,
+    );
+    assert_eq!(v["vx"].as_f64().unwrap(), c.vel.x);
+    assert_eq!(v["omega"].as_f64().unwrap(), c.omega);
+    assert_eq!(v["regime"].as_str().unwrap(), "stick");
+}
+
+#[test]
+fn cli_errors_name_the_option_or_the_row_and_column() {
+    let out = ricochet(&["impact", "--speed", "10", "--angle", "0"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--angle"));
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("in.csv");
+    std::fs::write(
+        &p,
+        "material,model,speed,angle_deg,spin,radius\nsteel,tsirkunov,5,30,0,1e-4\nsteel,tsirkunov,5,30,0,-1\n",
+    )
+    .unwrap();
+    let out = ricochet(&["impact", "--input", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("in.csv") && err.contains("row 2") && err.contains("'radius'"),
+        "{err}"
+    );
+}
+
+#[test]
+fn cli_curves_write_a_labelled_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("fig3.svg");
+    let out = ricochet(&["curves", "--figure", "3", "--plot", svg.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("limiting angle α_l (rad)") && text.contains("lead"));
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.starts_with("beta_deg,alpha_l_steel_rad,alpha_l_copper_rad,alpha_l_lead_rad"));
+}
