@@ -35,7 +35,7 @@ impl Incoming {
             omega1,
             r,
             speed,
-            beta: (-v1).atan2(u1),
+            beta: super::fastmath::atan2_quadrant1(-v1, u1),
             sin_beta: -v1 * inv,
             cos_beta: u1 * inv,
         }
@@ -92,7 +92,7 @@ pub fn tsirkunov(inc: &Incoming, mat: &Material, simplified: bool) -> Outgoing {
         // Always Some for a_τ ≤ 5/7 (the constant term is ≤ 0, the roots are real).
         let z =
             tsirkunov::limit_half_angle_tan(a_n, a_tau, inc.sin_beta, inc.cos_beta).unwrap_or(0.0);
-        (tsirkunov::k_from_z(z), 2.0 * z.atan())
+        (tsirkunov::k_from_z(z), 2.0 * super::fastmath::atan_unit(z))
     };
     let (u2, omega2) = tsirkunov::stick(a_tau, k, inc.u1, inc.omega1, inc.r);
     Outgoing {

@@ -1,0 +1,85 @@
+//! An inlinable arctangent for the hot path of [`super::collide`].
+//!
+//! libm's `atan`/`atan2` are opaque calls: each one costs ~12–18 ns and forces every live
+//! floating-point register to be spilled around it. Here the argument is reduced to
+//! `|r| ≤ 0.66` (with `atan t = π/4 + atan((t − 1)/(t + 1))` above 0.66) and evaluated with the
+//! degree-4/5 rational approximation in r² of the Cephes library (S. L. Moshier, `atan.c`; its
+//! published coefficients), accurate to about 1 ulp. Selects instead of branches where the
+//! input is random (β uniform ⇒ each branch taken half the time).
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+
+const P: [f64; 5] = [
+    -8.750_608_600_031_904e-1,
+    -1.615_753_718_733_365e1,
+    -7.500_855_792_314_705e1,
+    -1.228_866_684_490_136e2,
+    -6.485_021_904_942_025e1,
+];
+const Q: [f64; 5] = [
+    2.485_846_490_142_306e1,
+    1.650_270_098_316_988_5e2,
+    4.328_810_604_912_903e2,
+    4.853_903_996_359_137e2,
+    1.945_506_571_482_614e2,
+];
+
+/// `atan t` for `t ∈ [0, 1]` (rad), within ~2e-16 of libm.
+#[inline]
+pub fn atan_unit(t: f64) -> f64 {
+    let big = t > 0.66;
+    let num = if big { t - 1.0 } else { t };
+    let den = if big { t + 1.0 } else { 1.0 };
+    let r = num / den;
+    let z = r * r;
+    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    let a = r + r * z * (p / q);
+    a + if big { FRAC_PI_4 } else { 0.0 }
+}
+
+/// `atan2(y, x)` for `y, x ≥ 0`, in [0, π/2] (rad); `atan2(0, 0) = 0`.
+#[inline]
+pub fn atan2_quadrant1(y: f64, x: f64) -> f64 {
+    let swap = y > x;
+    let hi = if swap { y } else { x };
+    let lo = if swap { x } else { y };
+    let t = if hi > 0.0 { lo / hi } else { 0.0 };
+    let a = atan_unit(t);
+    if swap { FRAC_PI_2 - a } else { a }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atan_unit_matches_libm() {
+        let mut worst: f64 = 0.0;
+        for i in 0..=200_000 {
+            let t = i as f64 / 200_000.0;
+            let e = (atan_unit(t) - t.atan()).abs();
+            worst = worst.max(e / t.atan().max(1e-300));
+        }
+        assert!(worst < 4e-16, "max relative error {worst}");
+        for t in [0.0, 1e-300, 5e-324, 1e-8, 0.66, 0.660_000_000_1, 1.0] {
+            let e = (atan_unit(t) - t.atan()).abs();
+            assert!(e <= 2.3e-16 * t.atan(), "{t}: {e}");
+        }
+    }
+
+    #[test]
+    fn atan2_quadrant1_matches_libm() {
+        for i in 0..=2000 {
+            let th = FRAC_PI_2 * i as f64 / 2000.0;
+            for s in [1e-7, 1.0, 3e4] {
+                let (y, x) = (s * th.sin(), s * th.cos());
+                let (got, want) = (atan2_quadrant1(y, x), y.atan2(x));
+                assert!((got - want).abs() <= 3e-16 * want.max(1e-300), "{y} {x}: {got} {want}");
+            }
+        }
+        assert_eq!(atan2_quadrant1(0.0, 0.0), 0.0);
+        assert_eq!(atan2_quadrant1(2.0, 0.0), FRAC_PI_2);
+        assert_eq!(atan2_quadrant1(0.0, 2.0), 0.0);
+    }
+}
