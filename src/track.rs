@@ -151,12 +151,12 @@ struct StepPath<'a>(&'a Step);
 impl PathSegment for StepPath<'_> {
     #[inline]
     fn position(&self, theta: f64) -> Point2 {
-        let y = self.0.at(theta);
+        let y = self.0.kinematics_at(theta);
         Point2::new(y[0], y[1])
     }
     #[inline]
     fn velocity(&self, theta: f64) -> Vec2 {
-        let y = self.0.at(theta);
+        let y = self.0.kinematics_at(theta);
         Vec2::new(y[2], y[3])
     }
     #[inline]

@@ -188,6 +188,34 @@ impl Step {
     }
 }
 
+impl Step {
+    /// Position and velocity `(x, y, v_x, v_y)` at t0 + θ h: [`Step::at`] without the spin,
+    /// which costs exponentials in the Lawson schemes. This is what contact search calls, many
+    /// times per step.
+    #[inline]
+    pub fn kinematics_at(&self, theta: f64) -> [f64; 4] {
+        let th = if theta.is_nan() { 0.0 } else { theta.clamp(0.0, 1.0) };
+        let y = if th == 0.0 || th == 1.0 {
+            if th == 0.0 { self.y0 } else { self.y1 }
+        } else {
+            let h = self.h();
+            match self.dense {
+                Dense::Hermite { f0, f1, .. } => {
+                    let (h00, h10, h01, h11) = hermite_basis(th);
+                    h00 * self.y0 + (h10 * h) * f0 + h01 * self.y1 + (h11 * h) * f1
+                }
+                Dense::Dopri { r3, r4, r5, .. } => {
+                    let s1 = 1.0 - th;
+                    let r2 = self.y1 - self.y0;
+                    self.y0 + th * (r2 + s1 * (r3 + th * (r4 + s1 * r5)))
+                }
+                Dense::Exponential { .. } => self.at(th),
+            }
+        };
+        [y[0], y[1], y[2], y[3]]
+    }
+}
+
 /// Cubic Hermite basis (h00, h10, h01, h11) at θ.
 #[inline]
 fn hermite_basis(th: f64) -> (f64, f64, f64, f64) {
