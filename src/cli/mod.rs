@@ -1,8 +1,12 @@
 //! The command-line interface: clap definitions; each command is a library call.
 
+pub mod accuracy;
+pub mod bench;
 pub mod check;
+pub mod compare;
 pub mod curves;
 pub mod impact;
+pub mod plot;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +30,15 @@ pub enum Command {
     Curves(curves::CurvesArgs),
     /// Run a scene: track every particle to its fate, write the outputs and a summary.
     Run(run::RunArgs),
+    /// Draw bodies, trajectories coloured by spin and impact points from a run's HDF5 files.
+    Plot(plot::PlotArgs),
+    /// Work-precision study: every integrator over a ladder of steps/tolerances against a
+    /// converged reference.
+    Accuracy(accuracy::AccuracyArgs),
+    /// Throughput: impacts and particle-steps per second on the reference scenes.
+    Bench(bench::BenchArgs),
+    /// Run two scenes on the same particles and compare their flow patterns.
+    Compare(compare::CompareArgs),
     /// Validate a scene file and print what would be simulated, without running.
     Check(check::CheckArgs),
 }
@@ -38,6 +51,10 @@ pub fn main() -> i32 {
         Command::Curves(a) => curves::run(a),
         Command::Check(a) => check::run(a),
         Command::Run(a) => run::run_command(a),
+        Command::Plot(a) => plot::run(a),
+        Command::Accuracy(a) => accuracy::run(a),
+        Command::Bench(a) => bench::run(a),
+        Command::Compare(a) => compare::run(a),
     };
     match result {
         Ok(()) => 0,

@@ -6,9 +6,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::CliResult;
 use crate::record::collect::{CollectSpec, GridSpec};
+use crate::record::plot::PlotRecorder;
 use crate::record::summary::Summary;
 use crate::run::{Progress, RunOptions, run};
-use crate::scene::{self, Scene};
+use crate::scene::{self, Sampling, Scene};
 use crate::world::World;
 
 /// Arguments of `ricochet run`.
@@ -25,6 +26,10 @@ pub struct RunArgs {
     /// No progress display and no summary on standard output.
     #[arg(long)]
     pub quiet: bool,
+    /// Also draw bodies, trajectories coloured by spin and impact points to this file
+    /// (.svg or .png; at most 400 trajectories, every k-th particle).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// Run `ricochet run`.
@@ -43,7 +48,7 @@ pub fn run_command(args: &RunArgs) -> CliResult {
             eprintln!("\ninterrupted: finishing the particles in progress and closing the files (Ctrl-C again to abort)");
         });
     }
-    let summary = run_scene(&scene, &out_dir, threads, Progress::auto(args.quiet), interrupt)?;
+    let summary = run_scene(&scene, &out_dir, threads, Progress::auto(args.quiet), interrupt, args.plot.as_deref())?;
     if !args.quiet {
         print!("{}", summary.report());
     }
@@ -64,11 +69,18 @@ pub fn run_scene(
     threads: usize,
     progress: Progress,
     interrupt: Arc<AtomicBool>,
+    plot: Option<&Path>,
 ) -> Result<Summary, Box<dyn std::error::Error + Send + Sync>> {
     let world = World::build(scene)?;
     std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: cannot create the output directory: {e}", out_dir.display()))?;
-    let collect = collect_spec(scene);
-    let recorders = crate::record::recorders_for(scene, out_dir)?;
+    let mut collect = collect_spec(scene);
+    let mut recorders = crate::record::recorders_for(scene, out_dir)?;
+    if let Some(path) = plot {
+        // A picture needs trajectory points and impact points even when no file asks for them.
+        collect.sampling.get_or_insert(Sampling::EverySteps(1));
+        collect.impacts = true;
+        recorders.push(Box::new(PlotRecorder::new(&world, path.to_path_buf(), &scene.name, 400)));
+    }
     let opts = RunOptions { threads, progress, interrupt, chunk: 512, collect, scene_name: scene.name.clone() };
     let mut summary = run(&world, &opts, recorders)?;
     let path = out_dir.join("summary.json");
