@@ -24,12 +24,13 @@ const Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 
-/// `atan t` for `t ∈ [0, 1]` (rad), within ~2e-16 of libm.
-#[inline]
-pub fn atan_unit(t: f64) -> f64 {
-    let big = t > 0.66;
-    let num = if big { t - 1.0 } else { t };
-    let den = if big { t + 1.0 } else { 1.0 };
+/// `atan(n/d)` for `0 ≤ n ≤ d`, `d > 0` (rad), within ~2e-16 of libm. One division for the
+/// reduction (`(n − d)/(n + d)` above n/d = 0.66) and one in the rational.
+#[inline(always)]
+pub fn atan_ratio(n: f64, d: f64) -> f64 {
+    let big = n > 0.66 * d;
+    let num = if big { n - d } else { n };
+    let den = if big { n + d } else { d };
     let r = num / den;
     let z = r * r;
     let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
@@ -38,14 +39,19 @@ pub fn atan_unit(t: f64) -> f64 {
     a + if big { FRAC_PI_4 } else { 0.0 }
 }
 
-/// `atan2(y, x)` for `y, x ≥ 0`, in [0, π/2] (rad); `atan2(0, 0) = 0`.
+/// `atan t` for `t ∈ [0, 1]` (rad), within ~2e-16 of libm.
 #[inline]
+pub fn atan_unit(t: f64) -> f64 {
+    atan_ratio(t, 1.0)
+}
+
+/// `atan2(y, x)` for `y, x ≥ 0`, in [0, π/2] (rad); `atan2(0, 0) = 0`.
+#[inline(always)]
 pub fn atan2_quadrant1(y: f64, x: f64) -> f64 {
     let swap = y > x;
     let hi = if swap { y } else { x };
     let lo = if swap { x } else { y };
-    let t = if hi > 0.0 { lo / hi } else { 0.0 };
-    let a = atan_unit(t);
+    let a = if hi > 0.0 { atan_ratio(lo, hi) } else { 0.0 };
     if swap { FRAC_PI_2 - a } else { a }
 }
 
@@ -75,7 +81,10 @@ mod tests {
             for s in [1e-7, 1.0, 3e4] {
                 let (y, x) = (s * th.sin(), s * th.cos());
                 let (got, want) = (atan2_quadrant1(y, x), y.atan2(x));
-                assert!((got - want).abs() <= 3e-16 * want.max(1e-300), "{y} {x}: {got} {want}");
+                assert!(
+                    (got - want).abs() <= 3e-16 * want.max(1e-300),
+                    "{y} {x}: {got} {want}"
+                );
             }
         }
         assert_eq!(atan2_quadrant1(0.0, 0.0), 0.0);

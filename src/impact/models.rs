@@ -15,8 +15,9 @@ pub struct Incoming {
     pub omega1: f64,
     /// Particle radius r > 0 (m).
     pub r: f64,
-    /// V1 = |v| (m/s).
+    /// V1 = |v| (m/s) and V1² (m²/s²).
     pub speed: f64,
+    pub speed_sq: f64,
     /// β = atan2(−v1, u1) ∈ [0, π/2] (rad), and its sine and cosine (−v1/V1, u1/V1).
     pub beta: f64,
     pub sin_beta: f64,
@@ -25,9 +26,10 @@ pub struct Incoming {
 
 impl Incoming {
     /// From wall-frame `u1 ≥ 0`, `v1 ≤ 0` (m/s), `omega1` (rad/s) and radius `r` (m).
-    #[inline]
+    #[inline(always)]
     pub fn new(u1: f64, v1: f64, omega1: f64, r: f64) -> Self {
-        let speed = (u1 * u1 + v1 * v1).sqrt();
+        let speed_sq = u1 * u1 + v1 * v1;
+        let speed = speed_sq.sqrt();
         let inv = if speed > 0.0 { 1.0 / speed } else { 0.0 };
         Self {
             u1,
@@ -35,6 +37,7 @@ impl Incoming {
             omega1,
             r,
             speed,
+            speed_sq,
             beta: super::fastmath::atan2_quadrant1(-v1, u1),
             sin_beta: -v1 * inv,
             cos_beta: u1 * inv,
@@ -77,9 +80,9 @@ impl Outgoing {
 }
 
 /// The Tsirkunov–Panfilov–Klychnikov model (eqs. 10–12); `simplified` takes cos α_l ≈ 1.
-#[inline]
+#[inline(always)]
 pub fn tsirkunov(inc: &Incoming, mat: &Material, simplified: bool) -> Outgoing {
-    let a_n = mat.a_n_sin(inc.speed, inc.beta, inc.sin_beta);
+    let a_n = mat.a_n_sq(inc.speed_sq, inc.beta, inc.sin_beta);
     let a_tau = mat.a_tau(inc.beta);
     let v2 = -a_n * inc.v1;
     if a_tau > A_TAU_CRIT {
@@ -89,10 +92,8 @@ pub fn tsirkunov(inc: &Incoming, mat: &Material, simplified: bool) -> Outgoing {
     let (k, alpha_l) = if simplified {
         (K_SIMPLIFIED, 0.0)
     } else {
-        // Always Some for a_τ ≤ 5/7 (the constant term is ≤ 0, the roots are real).
-        let z =
-            tsirkunov::limit_half_angle_tan(a_n, a_tau, inc.sin_beta, inc.cos_beta).unwrap_or(0.0);
-        (tsirkunov::k_from_z(z), 2.0 * super::fastmath::atan_unit(z))
+        // The quadratic (10) is scale-free in (sin β, cos β): pass (−v1, u1) directly.
+        tsirkunov::stick_coefficients(a_n, a_tau, -inc.v1, inc.u1)
     };
     let (u2, omega2) = tsirkunov::stick(a_tau, k, inc.u1, inc.omega1, inc.r);
     Outgoing {
@@ -103,16 +104,16 @@ pub fn tsirkunov(inc: &Incoming, mat: &Material, simplified: bool) -> Outgoing {
 }
 
 /// Newton's model: `v2 = −ε v1`, `u2 = u1`, `ω2 = ω1` (ε clamped to [0, 1]).
-#[inline]
+#[inline(always)]
 pub fn classical(inc: &Incoming, restitution: f64) -> Outgoing {
     let e = super::restitution::clamp_unit(restitution);
     Outgoing::plain(inc.u1, -e * inc.v1, inc.omega1, e, 1.0)
 }
 
 /// The correlations for a_n, a_τ with a non-rotating recoil (ω2 = 0; paper's ref. [10]).
-#[inline]
+#[inline(always)]
 pub fn restitution_no_spin(inc: &Incoming, mat: &Material) -> Outgoing {
-    let a_n = mat.a_n_sin(inc.speed, inc.beta, inc.sin_beta);
+    let a_n = mat.a_n_sq(inc.speed_sq, inc.beta, inc.sin_beta);
     let a_tau = mat.a_tau(inc.beta);
     Outgoing::plain(a_tau * inc.u1, -a_n * inc.v1, 0.0, a_n, a_tau)
 }
@@ -120,9 +121,9 @@ pub fn restitution_no_spin(inc: &Incoming, mat: &Material) -> Outgoing {
 /// The naive momentum balance: `u2 = a_τ u1`, `ω2 = ω1 + (5/2)(u1/r)(a_τ − 1)`. The contact
 /// slip after is `u_c2 = u_c1 + (7/2) u1 (a_τ − 5/7)` (for ω1 = 0 negative below a_τ = 5/7:
 /// the paradox); `contact_reversed` flags `u_c1 · u_c2 < 0`.
-#[inline]
+#[inline(always)]
 pub fn momentum_spin(inc: &Incoming, mat: &Material) -> Outgoing {
-    let a_n = mat.a_n_sin(inc.speed, inc.beta, inc.sin_beta);
+    let a_n = mat.a_n_sq(inc.speed_sq, inc.beta, inc.sin_beta);
     let a_tau = mat.a_tau(inc.beta);
     let u2 = a_tau * inc.u1;
     let omega2 = inc.omega1 + 2.5 * (inc.u1 / inc.r) * (a_tau - 1.0);
@@ -137,7 +138,7 @@ pub fn momentum_spin(inc: &Incoming, mat: &Material) -> Outgoing {
 /// The hard-sphere impulse model with restitution `e` ∈ [0, 1] and Coulomb friction `μ_f ≥ 0`
 /// (physics.md): stick if `|s1| ≤ (7/2) μ_f (1 + e)|v1|` with `s1 = u1 + r ω1`, else slide.
 /// Reports `a_n = e` and the effective `a_τ = u2/u1` (0 when u1 = 0).
-#[inline]
+#[inline(always)]
 pub fn hard_sphere(inc: &Incoming, restitution: f64, friction: f64) -> Outgoing {
     let e = super::restitution::clamp_unit(restitution);
     let mu = friction.max(0.0);
@@ -163,7 +164,7 @@ pub fn hard_sphere(inc: &Incoming, restitution: f64, friction: f64) -> Outgoing 
 }
 
 /// Dispatch on `model`.
-#[inline]
+#[inline(always)]
 pub fn apply(model: &ImpactModel, mat: &Material, inc: &Incoming) -> Outgoing {
     match *model {
         ImpactModel::Tsirkunov => tsirkunov(inc, mat, false),

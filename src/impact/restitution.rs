@@ -37,10 +37,16 @@ fn cubic(c: &[f64; 4], x: f64) -> f64 {
 /// Takes `sin β` rather than β because the wall frame has it for free (−v1/V1).
 #[inline]
 pub fn electrocorundum_a_n(speed_in: f64, sin_beta: f64) -> f64 {
-    // V1^0.61 = exp(0.61 ln V1) (ln 0 = −∞ gives 0, as it should); relative error ~3 ulp, and
-    // a plain `exp` (not `exp_m1`) is enough because a_n is needed to absolute, not relative,
-    // accuracy. About 40 % cheaper than `powf` + `exp_m1` on the hot path.
-    let y = 0.1 * (0.61 * speed_in.max(0.0).ln()).exp();
+    electrocorundum_a_n_sq(speed_in * speed_in, sin_beta)
+}
+
+/// [`electrocorundum_a_n`] from `V1²` (m²/s²): `V1^0.61 = exp(0.305 ln V1²)`, which keeps the
+/// square root of the speed off the critical path. `ln 0 = −∞` gives V1^0.61 = 0, as it should.
+/// Relative error of V1^0.61 ~3 ulp; a plain `exp` (not `exp_m1`) is enough because a_n is
+/// needed to absolute, not relative, accuracy.
+#[inline(always)]
+pub fn electrocorundum_a_n_sq(speed_sq: f64, sin_beta: f64) -> f64 {
+    let y = 0.1 * (0.305 * speed_sq.max(0.0).ln()).exp();
     1.0 - (1.0 - (-y).exp()) * sin_beta
 }
 
@@ -79,14 +85,14 @@ impl Material {
     /// (rad, from the wall), clamped to [0, 1].
     #[inline]
     pub fn a_n(&self, speed_in: f64, beta: f64) -> f64 {
-        self.a_n_sin(speed_in, beta, beta.sin())
+        self.a_n_sq(speed_in * speed_in, beta, beta.sin())
     }
 
-    /// [`Material::a_n`] with `sin β` already known (the hot path).
-    #[inline]
-    pub(crate) fn a_n_sin(&self, speed_in: f64, beta: f64, sin_beta: f64) -> f64 {
+    /// [`Material::a_n`] from `V1²` with `sin β` already known (the hot path).
+    #[inline(always)]
+    pub(crate) fn a_n_sq(&self, speed_sq: f64, beta: f64, sin_beta: f64) -> f64 {
         clamp_unit(match self.normal {
-            NormalRestitution::Electrocorundum => electrocorundum_a_n(speed_in, sin_beta),
+            NormalRestitution::Electrocorundum => electrocorundum_a_n_sq(speed_sq, sin_beta),
             NormalRestitution::Constant(a) => a,
             NormalRestitution::PolynomialInBeta(c) => cubic(&c, beta),
         })
@@ -95,7 +101,7 @@ impl Material {
     /// Tangential restitution a_τ for incidence angle `beta` = β (rad, from the wall), clamped
     /// to [0, 1]. For the Table-1 fits `x = (π/2 − β)²` (eq. 9); they give a_τ slightly above 1
     /// at grazing incidence, which the clamp removes.
-    #[inline]
+    #[inline(always)]
     pub fn a_tau(&self, beta: f64) -> f64 {
         clamp_unit(match self.tangential {
             TangentialRestitution::PolynomialInGrazing(c) => {

@@ -40,6 +40,27 @@ pub fn limit_half_angle_tan(a_n: f64, a_tau: f64, sin_beta: f64, cos_beta: f64) 
     Some(if den > 0.0 { -2.0 * c / den } else { 0.0 })
 }
 
+/// Hot-path form of the stick-regime coefficients: `(k, α_l)` for `a_τ ≤ 5/7`, from the same
+/// root as [`limit_half_angle_tan`] kept as a fraction `z = N/D` (`N = −2c ≥ 0`,
+/// `D = b + √(b² − 4ac) ≥ N`), so that `k = 2(D² + N²)/(7D² − 3N²)` and
+/// `α_l = 2 atan(N/D)` need no division in series. `sin_beta`, `cos_beta` ≥ 0 may share any
+/// positive scale (e.g. `−v1`, `u1`). Returns `(2/7, 0)` when `D = 0` (then z = 0).
+#[inline(always)]
+pub fn stick_coefficients(a_n: f64, a_tau: f64, sin_beta: f64, cos_beta: f64) -> (f64, f64) {
+    let a = (5.0 - 3.0 * a_tau) * cos_beta;
+    let b = 10.0 * sin_beta * (a_n + 1.0);
+    let c = (7.0 * a_tau - 5.0) * cos_beta;
+    let n = (-2.0 * c).max(0.0);
+    let d = b + (b * b - 4.0 * a * c).max(0.0).sqrt();
+    if d > 0.0 {
+        let (n2, d2) = (n * n, d * d);
+        let k = 2.0 * (d2 + n2) / (7.0 * d2 - 3.0 * n2);
+        (k, 2.0 * super::fastmath::atan_ratio(n.min(d), d))
+    } else {
+        (K_SIMPLIFIED, 0.0)
+    }
+}
+
 /// `k = 2/(2 + 5 cos α_l)` written in `z = tan(α_l/2)`: `cos α_l = (1 − z²)/(1 + z²)`, so
 /// `k = 2(1 + z²)/(7 − 3z²)`. Finite for |z| ≤ 1 (k ∈ [2/7, 1]).
 #[inline]
@@ -56,7 +77,7 @@ pub fn k_from_alpha(alpha: f64) -> f64 {
 
 /// Slip regime, eqs. (11)–(12) first lines: returns `(u2, ω2)` (m/s, rad/s) for incoming `u1`
 /// (m/s), `omega1` (rad/s, wall frame) and radius `r` (m).
-#[inline]
+#[inline(always)]
 pub fn slip(a_tau: f64, u1: f64, omega1: f64, r: f64) -> (f64, f64) {
     let u2 = a_tau * u1 + omega1 * r * (a_tau - 1.0);
     let omega2 = 2.5 * (u1 / r) * (a_tau - 1.0) + 2.5 * omega1 * (a_tau - 0.6);
@@ -65,7 +86,7 @@ pub fn slip(a_tau: f64, u1: f64, omega1: f64, r: f64) -> (f64, f64) {
 
 /// Stick regime, eqs. (11)–(12) second lines, with `k = 2/(2 + 5 cos α_l)`: returns `(u2, ω2)`.
 /// After it the contact point is at rest: `u2 + ω2 r = 0`.
-#[inline]
+#[inline(always)]
 pub fn stick(a_tau: f64, k: f64, u1: f64, omega1: f64, r: f64) -> (f64, f64) {
     let u2 = a_tau * u1 - k * omega1 * r;
     let omega2 = -(u1 / r) * a_tau + k * omega1;
@@ -128,6 +149,22 @@ mod tests {
         assert!(((z - series) / series).abs() < 1e-12, "{z} {series}");
         // Exactly normal incidence: z = 0 (u1 = 0 handled, no division by zero).
         assert_eq!(limit_half_angle_tan(a_n, a_tau, 1.0, 0.0), Some(0.0));
+    }
+
+    #[test]
+    fn hot_path_coefficients_agree_with_the_reference_forms() {
+        for i in 0..=400 {
+            let beta = std::f64::consts::FRAC_PI_2 * i as f64 / 400.0;
+            let (sb, cb) = beta.sin_cos();
+            for &(a_n, a_tau) in &[(0.61, 0.555), (0.08, 0.69), (1.0, 0.0), (0.3, A_TAU_CRIT)] {
+                let z = limit_half_angle_tan(a_n, a_tau, sb, cb).unwrap();
+                let (k, al) = stick_coefficients(a_n, a_tau, 7.0 * sb, 7.0 * cb);
+                assert!((k - k_from_z(z)).abs() < 1e-15, "{beta} {a_tau}");
+                assert!((al - 2.0 * z.atan()).abs() < 1e-15);
+                assert!((k - k_from_alpha(al)).abs() < 1e-14);
+            }
+        }
+        assert_eq!(stick_coefficients(0.5, 0.5, 0.0, 0.0), (K_SIMPLIFIED, 0.0));
     }
 
     #[test]
