@@ -23,3 +23,4 @@ pub trait CarrierField: Send + Sync {
     /// Vorticity ζ = ∂u_y/∂x − ∂u_x/∂y at `p` (1/s). Called only by effects that need it.
     fn vorticity(&self, p: &Point2) -> f64;
 }
+pub mod grid;
