@@ -2,11 +2,16 @@
 //! nodes of a uniform 2-D grid, read from a VTKHDF 1.x `ImageData` file.
 //!
 //! # File layout (see `shared/spec/hdf5-output.md`)
-//! `/VTKHDF` with `Version` 1.x, `Type` `ImageData`, `WholeExtent` `[i0, i1, j0, j1, k0, k0]`
-//! (nz = 1), `Origin`, `Spacing` (> 0), `Direction` identity (or absent); point arrays
-//! - `PointData/velocity` (m/s), shape (1, ny, nx, k), k = 3 or 2 (the z component is ignored);
-//! - `PointData/density` (kg/m³) and `PointData/viscosity` (Pa s), optional, shape (1, ny, nx);
-//!   where absent, the scene's gas values ([`GasDefaults`]) are used everywhere.
+//! `/VTKHDF` with `Version` 1.x, `Type` `ImageData`, `WholeExtent` `[i0, i1, j0, j1, k0, k1]`,
+//! `Origin`, `Spacing` (> 0), `Direction` identity (or absent); point arrays
+//! - `PointData/velocity` (m/s), shape (nz, ny, nx, k) or (ny, nx, k), k = 3 or 2 (the z
+//!   component is ignored);
+//! - `PointData/density` (kg/m³) and `PointData/viscosity` (Pa s), optional, shape (nz, ny, nx)
+//!   or (ny, nx); where absent, the scene's gas values ([`GasDefaults`]) are used everywhere.
+//!
+//! The field must be planar: nz = 1, or nz = 2 with two identical layers — the layout
+//! [`crate::record::vtkhdf::write_image_data`] and the `make_grid_field` example write, because
+//! ParaView 5.11 crashes on nz = 1 image data (see that function).
 //!
 //! Node (i, j) of the extent sits at `Origin + ((i0 + i) Δx, (j0 + j) Δy)`.
 //!
@@ -72,7 +77,7 @@ pub enum GridError {
         components: usize,
     },
     /// The grid is not planar.
-    #[error("carrier field {path}: {nz} nodes along z (a 2-D field needs nz = 1)")]
+    #[error("carrier field {path}: {nz} distinct layers along z (a 2-D field needs nz = 1, or 2 identical layers)")]
     NotPlanar {
         /// The file.
         path: PathBuf,

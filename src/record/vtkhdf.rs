@@ -986,11 +986,12 @@ pub struct ImageGrid {
 
 impl ImageGrid {
     /// A 2-D grid of `nx × ny` nodes (nz = 1), first node at (x0, y0), spacing (dx, dy);
-    /// extent `[0, nx−1, 0, ny−1, 0, 0]`.
+    /// extent `[0, nx−1, 0, ny−1, 0, 0]`, z spacing min(dx, dy) (the thickness of the slab that
+    /// [`write_image_data`] stores a planar grid as).
     pub fn planar(x0: f64, y0: f64, dx: f64, dy: f64, nx: usize, ny: usize) -> Self {
         Self {
             origin: [x0, y0, 0.0],
-            spacing: [dx, dy, 1.0],
+            spacing: [dx, dy, dx.min(dy)],
             extent: [0, nx as i64 - 1, 0, ny as i64 - 1, 0, 0],
         }
     }
@@ -1034,6 +1035,13 @@ impl ImageGrid {
 /// the components of a tuple: value `c` of node (i, j, k) is at `((k·ny + j)·nx + i)·comp + c`.
 /// It is stored as `/VTKHDF/PointData/<name>` shaped (nz, ny, nx) or (nz, ny, nx, comp).
 ///
+/// **A planar grid (nz = 1) is stored as two identical layers** (extent `k0..k0+1`, the second
+/// layer at `z + Spacing[2]`), so the file is a slab one z-spacing thick. Reason, found by
+/// reading such files: ParaView 5.11's reader (VTK 9.2) crashes (heap corruption) on any
+/// nz = 1 ImageData that holds an array, whether shaped (1, ny, nx) or (ny, nx); VTK 9.7 fails
+/// on (1, ny, nx) ("Error H5Dread") and reads only (ny, nx). Both read nz = 2. [`read_image_data`]
+/// folds two identical layers back into nz = 1, so the round trip is exact.
+///
 /// Cell-averaged fields (concentration) are written as point data on a grid whose nodes are
 /// the cell centres: `origin` is the first cell's centre and `spacing` the cell size.
 /// Values are written as given (the caller ensures they are finite).
@@ -1064,8 +1072,21 @@ pub fn write_image_data(
             return Err(invalid(path, format!("point array {name} given twice")));
         }
     }
+    // nz = 1: two identical layers (see above).
+    let (stored, layered): (ImageGrid, Vec<Vec<f64>>) = if nz == 1 {
+        let mut g = *grid;
+        g.extent[5] = g.extent[4] + 1;
+        (g, point_arrays.iter().map(|a| [a.2, a.2].concat()).collect())
+    } else {
+        (*grid, Vec::new())
+    };
+    let arrays: Vec<(&str, usize, &[f64])> = if nz == 1 {
+        point_arrays.iter().zip(&layered).map(|(a, v)| (a.0, a.1, v.as_slice())).collect()
+    } else {
+        point_arrays.to_vec()
+    };
     let (tmp, file) = create_file(path)?;
-    let written = write_image_contents(&file, grid, point_arrays, provenance, &tmp)
+    let written = write_image_contents(&file, &stored, &arrays, provenance, &tmp)
         .and_then(|()| file.close().ctx(&tmp, || "close".into()));
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
@@ -1090,24 +1111,22 @@ fn write_image_contents(
     attr("WholeExtent", root.new_attr_builder().with_data(&grid.extent).create("WholeExtent"))?;
     attr("Origin", root.new_attr_builder().with_data(&grid.origin).create("Origin"))?;
     attr("Spacing", root.new_attr_builder().with_data(&grid.spacing).create("Spacing"))?;
+    // ParaView 5.11 requires Direction.
     let direction = [1.0f64, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
     attr("Direction", root.new_attr_builder().with_data(&direction).create("Direction"))?;
     let pd = root.group("PointData").ctx(p, || "open PointData".into())?;
     let [nx, ny, nz] = grid.dims();
     for &(name, comp, values) in point_arrays {
         let b = pd.new_dataset_builder();
+        let what = || format!("write PointData/{name}");
         let r = if comp == 1 {
             ndarray::ArrayView3::from_shape((nz, ny, nx), values)
                 .map_err(|e| invalid(p, format!("{name}: {e}")))
-                .and_then(|v| {
-                    b.with_data(v).create(name).ctx(p, || format!("write PointData/{name}"))
-                })
+                .and_then(|v| b.with_data(v).create(name).ctx(p, what))
         } else {
             ndarray::ArrayView4::from_shape((nz, ny, nx, comp), values)
                 .map_err(|e| invalid(p, format!("{name}: {e}")))
-                .and_then(|v| {
-                    b.with_data(v).create(name).ctx(p, || format!("write PointData/{name}"))
-                })
+                .and_then(|v| b.with_data(v).create(name).ctx(p, what))
         };
         r?;
     }
@@ -1342,7 +1361,27 @@ pub fn read_unstructured_grid(path: &Path) -> Result<GridContents, VtkHdfError> 
     })
 }
 
-/// Read a VTKHDF 1.x `ImageData` file (attributes and point arrays).
+/// Components of an image array of shape `shape` on a grid of `dims = [nz, ny, nx]` nodes:
+/// `(nz, ny, nx[, k])`, or the same with the size-1 node dimensions left out (what VTK 9.7
+/// reads for planar images, e.g. `(ny, nx[, k])`).
+fn image_components(shape: &[usize], dims: [usize; 3]) -> Option<usize> {
+    let squeezed: Vec<usize> = dims.iter().copied().filter(|&d| d != 1).collect();
+    for lead in [&dims[..], &squeezed[..]] {
+        let r = lead.len();
+        if shape.len() >= r && &shape[..r] == lead {
+            match shape.len() - r {
+                0 => return Some(1),
+                1 => return Some(shape[r]),
+                _ => {}
+            }
+        }
+    }
+    None
+}
+
+/// Read a VTKHDF 1.x `ImageData` file (attributes and point arrays). Arrays may be shaped
+/// `(nz, ny, nx[, k])` or with size-1 node dimensions left out. A file of two identical
+/// z-layers (how [`write_image_data`] stores a planar grid) is folded back into nz = 1.
 pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
     let (file, root, version) = open_root(path, "ImageData")?;
     let attr_f64 = |name: &str, n: usize| -> Result<Vec<f64>, VtkHdfError> {
@@ -1351,7 +1390,10 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
             .and_then(|a| a.read_raw::<f64>())
             .map_err(|_| format_err(path, format!("/VTKHDF has no numeric {name} attribute")))?;
         if v.len() != n {
-            return Err(format_err(path, format!("/VTKHDF {name} has {} values, {n} expected", v.len())));
+            return Err(format_err(
+                path,
+                format!("/VTKHDF {name} has {} values, {n} expected", v.len()),
+            ));
         }
         Ok(v)
     };
@@ -1359,10 +1401,12 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         .attr("WholeExtent")
         .and_then(|a| a.read_raw::<i64>())
         .map_err(|_| format_err(path, "/VTKHDF has no integer WholeExtent attribute"))?;
-    let extent: [i64; 6] = ext
-        .as_slice()
-        .try_into()
-        .map_err(|_| format_err(path, format!("WholeExtent has {} values, 6 expected", ext.len())))?;
+    let extent: [i64; 6] = ext.as_slice().try_into().map_err(|_| {
+        format_err(path, format!("WholeExtent has {} values, 6 expected", ext.len()))
+    })?;
+    if (0..3).any(|a| extent[2 * a + 1] < extent[2 * a]) {
+        return Err(format_err(path, format!("WholeExtent {extent:?} is inverted")));
+    }
     let o = attr_f64("Origin", 3)?;
     let s = attr_f64("Spacing", 3)?;
     let direction: [f64; 9] = if root.attr("Direction").is_ok() {
@@ -1371,30 +1415,32 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
     } else {
         [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     };
-    let grid = ImageGrid { origin: [o[0], o[1], o[2]], spacing: [s[0], s[1], s[2]], extent };
+    let mut grid = ImageGrid { origin: [o[0], o[1], o[2]], spacing: [s[0], s[1], s[2]], extent };
     let [nx, ny, nz] = grid.dims();
     let pd = root.group("PointData").map_err(|_| format_err(path, "no PointData group"))?;
-    let point_data = read_arrays(&pd, 3, path)?;
-    for (name, a) in &point_data {
-        if a.values.len() != nx * ny * nz * a.components {
-            return Err(format_err(
-                path,
-                format!(
-                    "PointData/{name}: {} values, WholeExtent {extent:?} needs {nx}×{ny}×{nz}×{}",
-                    a.values.len(),
-                    a.components
-                ),
-            ));
-        }
-    }
-    // Check the shape is (nz, ny, nx[, k]) and not another arrangement of the same count.
+    let mut point_data = BTreeMap::new();
     for ds in pd.datasets().ctx(path, || "list PointData".into())? {
-        let sh = ds.shape();
-        if sh.len() >= 3 && sh[..3] != [nz, ny, nx] {
-            return Err(format_err(
+        let full = ds.name();
+        let name = full.rsplit('/').next().unwrap_or(&full).to_owned();
+        let shape = ds.shape();
+        let components = image_components(&shape, [nz, ny, nx]).ok_or_else(|| {
+            format_err(
                 path,
-                format!("{}: shape {sh:?}, WholeExtent needs ({nz}, {ny}, {nx}[, k])", ds.name()),
-            ));
+                format!("{full}: shape {shape:?}, WholeExtent {extent:?} needs ({nz}, {ny}, {nx}[, k])"),
+            )
+        })?;
+        let values = ds.read_raw::<f64>().ctx(path, || format!("read {full}"))?;
+        point_data.insert(name, ReadArray { components, values, scalar: scalar_of(&ds) });
+    }
+    let two_equal_layers = nz == 2
+        && point_data.values().all(|a| {
+            let (lo, hi) = a.values.split_at(a.values.len() / 2);
+            lo == hi
+        });
+    if two_equal_layers {
+        grid.extent[5] = grid.extent[4];
+        for a in point_data.values_mut() {
+            a.values.truncate(a.values.len() / 2);
         }
     }
     let (provenance, _) = read_provenance(&file);
