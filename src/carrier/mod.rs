@@ -24,6 +24,7 @@ pub trait CarrierField: Send + Sync {
     fn vorticity(&self, p: &Point2) -> f64;
 }
 
+pub mod grid;
 mod potential_cylinder;
 mod stagnation;
 mod uniform;

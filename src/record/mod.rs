@@ -4,6 +4,7 @@
 pub mod collect;
 pub mod plot;
 pub mod summary;
+pub mod vtkhdf;
 
 use std::path::PathBuf;
 
