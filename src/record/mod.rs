@@ -2,6 +2,8 @@
 //! ([`summary`]), and the HDF5 writers (VTKHDF, for ParaView).
 
 pub mod collect;
+pub mod concentration;
+pub mod files;
 pub mod plot;
 pub mod summary;
 pub mod vtkhdf;
@@ -26,9 +28,4 @@ pub trait Recorder: Send {
     fn write(&mut self, world: &World, results: &[ParticleResult]) -> Result<(), RecordError>;
     /// Finish: complete the file(s) and move them into place. Returns (kind, path) of what was written.
     fn finish(self: Box<Self>, world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError>;
-}
-
-/// The recorders for the outputs `scene` asks for, writing into `out_dir`.
-pub fn recorders_for(_scene: &crate::scene::Scene, _out_dir: &std::path::Path) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
-    Ok(Vec::new())
 }

@@ -1,0 +1,279 @@
+//! The HDF5 (VTKHDF) output files of a run, written by [`Recorder`]s on the writer thread:
+//!
+//! - trajectories: one VTK_POLY_LINE cell per particle, points in time order (injection, the
+//!   scene's samples, both sides of every impact, the end), so a line never cuts through a wall;
+//! - impacts: one VTK_VERTEX cell per impact at the contact point, with the full impact record;
+//! - concentration: VTKHDF ImageData of [`super::concentration`] at the cell centres.
+//!
+//! Trajectories and impacts stream chunk by chunk ([`UnstructuredGridWriter`]); the file under
+//! its final name appears by rename, and a run that stops early (Ctrl-C, an error) leaves a
+//! valid file with the particles finished so far (root attribute `complete = 0`).
+
+use std::path::{Path, PathBuf};
+
+use super::collect::{ParticleResult, Sample};
+use super::concentration::{ConcentrationGrid, Normalisation};
+use super::summary::Summary;
+use super::vtkhdf::{
+    CellBatch, GridLayout, ImageGrid, Provenance, ScalarType, UnstructuredGridWriter, VtkHdfError, write_image_data,
+};
+use super::{RecordError, Recorder};
+use crate::record::collect::GridSpec;
+use crate::scene::Scene;
+use crate::track::{Fate, ImpactEvent};
+use crate::world::World;
+
+impl From<VtkHdfError> for RecordError {
+    fn from(e: VtkHdfError) -> Self {
+        RecordError::File { path: PathBuf::new(), message: e.to_string() }
+    }
+}
+
+/// How one array of a file is filled from a record of type `R`.
+struct Column<R> {
+    name: &'static str,
+    scalar: ScalarType,
+    /// Values of one record: 1 or 3 of them.
+    values: fn(&R) -> [f64; 3],
+    components: usize,
+}
+
+const fn scalar<R>(name: &'static str, scalar: ScalarType, f: fn(&R) -> [f64; 3]) -> Column<R> {
+    Column { name, scalar, values: f, components: 1 }
+}
+const fn vector<R>(name: &'static str, f: fn(&R) -> [f64; 3]) -> Column<R> {
+    Column { name, scalar: ScalarType::F64, values: f, components: 3 }
+}
+
+fn push<R>(data: &mut super::vtkhdf::ArrayData, c: &Column<R>, r: &R) {
+    let v = (c.values)(r);
+    data.extend_f64(&v[..c.components]);
+}
+
+/// Trajectory point arrays (one value per sample).
+const SAMPLE_COLUMNS: &[Column<Sample>] = &[
+    vector("velocity", |s| [s.state.vel.x, s.state.vel.y, 0.0]),
+    scalar("omega", ScalarType::F64, |s| [s.state.omega, 0.0, 0.0]),
+    scalar("time", ScalarType::F64, |s| [s.state.t, 0.0, 0.0]),
+    scalar("speed", ScalarType::F64, |s| [s.state.vel.norm(), 0.0, 0.0]),
+    scalar("impacts_so_far", ScalarType::I32, |s| [f64::from(s.impacts), 0.0, 0.0]),
+];
+
+/// Fate detail written beside the fate code: the exit side (0 x_min, 1 x_max, 2 y_min,
+/// 3 y_max), the body a particle deposited on or was rejected inside, else −1.
+fn fate_detail(f: Fate) -> f64 {
+    use crate::track::{RejectReason, Side};
+    match f {
+        Fate::Exited { side } => match side {
+            Side::XMin => 0.0,
+            Side::XMax => 1.0,
+            Side::YMin => 2.0,
+            Side::YMax => 3.0,
+        },
+        Fate::Deposited { body } | Fate::Rejected { reason: RejectReason::InsideBody(body) } => body as f64,
+        _ => -1.0,
+    }
+}
+
+/// Trajectory cell arrays (one value per particle).
+const PARTICLE_COLUMNS: &[Column<ParticleResult>] = &[
+    scalar("particle_id", ScalarType::I64, |r| [r.init.id as f64, 0.0, 0.0]),
+    scalar("injector", ScalarType::I32, |r| [r.init.injector as f64, 0.0, 0.0]),
+    scalar("diameter", ScalarType::F64, |r| [r.init.props.diameter, 0.0, 0.0]),
+    scalar("fate", ScalarType::I32, |r| [f64::from(r.outcome.fate.code()), 0.0, 0.0]),
+    scalar("fate_detail", ScalarType::I32, |r| [fate_detail(r.outcome.fate), 0.0, 0.0]),
+    scalar("impacts", ScalarType::I32, |r| [f64::from(r.outcome.impacts), 0.0, 0.0]),
+    scalar("end_time", ScalarType::F64, |r| [r.outcome.last.t, 0.0, 0.0]),
+];
+
+/// Impact point arrays (one value per impact).
+const IMPACT_COLUMNS: &[Column<ImpactEvent>] = &[
+    scalar("time", ScalarType::F64, |e| [e.time, 0.0, 0.0]),
+    scalar("particle_id", ScalarType::I64, |e| [e.particle as f64, 0.0, 0.0]),
+    scalar("body_id", ScalarType::I32, |e| [e.body as f64, 0.0, 0.0]),
+    vector("velocity_in", |e| [e.vel_in.x, e.vel_in.y, 0.0]),
+    vector("velocity_out", |e| [e.vel_out.x, e.vel_out.y, 0.0]),
+    scalar("omega_in", ScalarType::F64, |e| [e.record.omega_in, 0.0, 0.0]),
+    scalar("omega_out", ScalarType::F64, |e| [e.record.omega_out, 0.0, 0.0]),
+    scalar("speed_in", ScalarType::F64, |e| [e.record.speed_in, 0.0, 0.0]),
+    scalar("angle", ScalarType::F64, |e| [e.record.angle, 0.0, 0.0]),
+    scalar("a_n", ScalarType::F64, |e| [e.record.a_n, 0.0, 0.0]),
+    scalar("a_tau", ScalarType::F64, |e| [e.record.a_tau, 0.0, 0.0]),
+    scalar("regime", ScalarType::I32, |e| [f64::from(e.record.regime.code()), 0.0, 0.0]),
+    scalar("alpha_l", ScalarType::F64, |e| [e.record.alpha_l, 0.0, 0.0]),
+    scalar("a_e", ScalarType::F64, |e| [e.record.a_e, 0.0, 0.0]),
+    scalar("a_et", ScalarType::F64, |e| [e.record.a_et, 0.0, 0.0]),
+    scalar("a_er", ScalarType::F64, |e| [e.record.a_er, 0.0, 0.0]),
+    vector("normal", |e| [e.normal.x, e.normal.y, 0.0]),
+    vector("centre", |e| [e.centre.x, e.centre.y, 0.0]),
+    scalar("u1", ScalarType::F64, |e| [e.record.u1, 0.0, 0.0]),
+    scalar("v1", ScalarType::F64, |e| [e.record.v1, 0.0, 0.0]),
+    scalar("u2", ScalarType::F64, |e| [e.record.u2, 0.0, 0.0]),
+    scalar("v2", ScalarType::F64, |e| [e.record.v2, 0.0, 0.0]),
+    scalar("contact_reversed", ScalarType::U8, |e| [f64::from(u8::from(e.record.contact_reversed)), 0.0, 0.0]),
+];
+
+fn layout<P, C>(points: &[Column<P>], cells: &[Column<C>]) -> GridLayout {
+    let l = points.iter().fold(GridLayout::new(), |l, c| l.point(c.name, c.scalar, c.components));
+    cells.iter().fold(l, |l, c| l.cell(c.name, c.scalar, c.components))
+}
+
+/// Provenance of the files of a run of `scene`.
+pub fn provenance(scene: &Scene) -> Provenance {
+    let mut p = Provenance::now(scene.source.text.clone(), Provenance::this_command_line());
+    p.extra.push(("scene_path".into(), scene.source.path.display().to_string()));
+    p.extra.push(("fate_codes".into(), "0 exited, 1 deposited, 2 timed_out, 3 max_impacts, 4 rejected, 5 failed".into()));
+    p.extra.push(("regime_codes".into(), "0 slip, 1 stick, 2 hard-sphere-stick, 3 hard-sphere-slide".into()));
+    p
+}
+
+/// Trajectories file writer.
+pub struct TrajectoryRecorder {
+    writer: Option<UnstructuredGridWriter>,
+    batch: CellBatch,
+}
+
+impl TrajectoryRecorder {
+    pub fn create(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
+        let writer = UnstructuredGridWriter::create(path, layout(SAMPLE_COLUMNS, PARTICLE_COLUMNS), prov)?;
+        let batch = writer.new_batch();
+        Ok(Self { writer: Some(writer), batch })
+    }
+}
+
+impl Recorder for TrajectoryRecorder {
+    fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
+        let b = &mut self.batch;
+        b.clear();
+        let mut points = Vec::new();
+        for r in results {
+            points.clear();
+            points.extend(r.samples.iter().map(|s| s.state.pos));
+            if points.is_empty() {
+                points.push(r.init.state.pos);
+            }
+            b.push_poly_line(&points);
+            for (k, c) in SAMPLE_COLUMNS.iter().enumerate() {
+                if r.samples.is_empty() {
+                    let s = Sample { state: r.init.state, impacts: 0 };
+                    push(&mut b.point_data[k], c, &s);
+                }
+                for s in &r.samples {
+                    push(&mut b.point_data[k], c, s);
+                }
+            }
+            for (k, c) in PARTICLE_COLUMNS.iter().enumerate() {
+                push(&mut b.cell_data[k], c, r);
+            }
+        }
+        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        Ok(())
+    }
+
+    fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
+        let w = self.writer.take().expect("finished once");
+        let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
+        Ok(vec![("trajectories".into(), path)])
+    }
+}
+
+/// Impacts file writer.
+pub struct ImpactRecorder {
+    writer: Option<UnstructuredGridWriter>,
+    batch: CellBatch,
+}
+
+impl ImpactRecorder {
+    pub fn create(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
+        let writer = UnstructuredGridWriter::create(path, layout::<ImpactEvent, ImpactEvent>(IMPACT_COLUMNS, &[]), prov)?;
+        let batch = writer.new_batch();
+        Ok(Self { writer: Some(writer), batch })
+    }
+}
+
+impl Recorder for ImpactRecorder {
+    fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
+        let b = &mut self.batch;
+        b.clear();
+        for e in results.iter().flat_map(|r| &r.impacts) {
+            b.push_vertex(e.point);
+            for (k, c) in IMPACT_COLUMNS.iter().enumerate() {
+                push(&mut b.point_data[k], c, e);
+            }
+        }
+        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        Ok(())
+    }
+
+    fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
+        let w = self.writer.take().expect("finished once");
+        let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
+        Ok(vec![("impacts".into(), path)])
+    }
+}
+
+/// Concentration field writer (accumulates in memory: the grid, not the particles).
+pub struct ConcentrationRecorder {
+    path: PathBuf,
+    grid: ConcentrationGrid,
+    provenance: Provenance,
+}
+
+impl ConcentrationRecorder {
+    pub fn new(path: PathBuf, grid: GridSpec, normalisation: Normalisation, provenance: Provenance) -> Self {
+        Self { path, grid: ConcentrationGrid::new(grid, normalisation), provenance }
+    }
+}
+
+/// Write the fields of `c` as VTKHDF ImageData at the cell centres of its grid.
+pub fn write_concentration(path: &Path, c: &ConcentrationGrid, provenance: &Provenance) -> Result<PathBuf, RecordError> {
+    let g = c.grid;
+    let (dx, dy) = g.spacing();
+    let image = ImageGrid::planar(g.min.x + 0.5 * dx, g.min.y + 0.5 * dy, dx, dy, g.nx, g.ny);
+    let flat3 = |v: &[crate::state::Vec2]| v.iter().flat_map(|u| [u.x, u.y, 0.0]).collect::<Vec<f64>>();
+    let (inc, refl, tot) = (c.incident(), c.reflected(), c.total());
+    let (vi, vr, vt) = (flat3(&inc.velocity), flat3(&refl.velocity), flat3(&tot.velocity));
+    let arrays: [(&str, usize, &[f64]); 6] = [
+        ("concentration", 1, &tot.concentration),
+        ("concentration_incident", 1, &inc.concentration),
+        ("concentration_reflected", 1, &refl.concentration),
+        ("velocity", 3, &vt),
+        ("velocity_incident", 3, &vi),
+        ("velocity_reflected", 3, &vr),
+    ];
+    let mut prov = provenance.clone();
+    prov.extra.push(("normalisation".into(), c.normalisation.describe()));
+    prov.extra.push(("particles".into(), c.particles.to_string()));
+    Ok(write_image_data(path, &image, &arrays, &prov)?)
+}
+
+impl Recorder for ConcentrationRecorder {
+    fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
+        results.iter().for_each(|r| self.grid.add(r));
+        Ok(())
+    }
+
+    fn finish(self: Box<Self>, _world: &World, _summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
+        let path = write_concentration(&self.path, &self.grid, &self.provenance)?;
+        Ok(vec![("concentration".into(), path)])
+    }
+}
+
+/// The file recorders for the outputs `scene` asks for, writing into `out_dir`.
+pub fn recorders_for(scene: &Scene, world: &World, out_dir: &Path) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
+    let prov = provenance(scene);
+    let o = &scene.output;
+    let mut v: Vec<Box<dyn Recorder>> = Vec::new();
+    if let Some(t) = &o.trajectories {
+        v.push(Box::new(TrajectoryRecorder::create(&out_dir.join(&t.file), &prov)?));
+    }
+    if let Some(f) = &o.impacts {
+        v.push(Box::new(ImpactRecorder::create(&out_dir.join(f), &prov)?));
+    }
+    if let Some(c) = &o.concentration {
+        let grid = GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max };
+        let norm = Normalisation::for_injectors(&scene.injectors, &*world.carrier);
+        v.push(Box::new(ConcentrationRecorder::new(out_dir.join(&c.file), grid, norm, prov.clone())));
+    }
+    Ok(v)
+}
