@@ -129,15 +129,15 @@ impl Collector {
         // Sub-sample so that the particle moves at most half a cell between samples.
         let (dx, dy) = grid.spacing();
         let h_cell = 0.5 * dx.min(dy);
-        let y0 = step.at(0.0);
-        let y1 = step.at(seg.theta_end);
+        let y0 = step.kinematics_at(0.0);
+        let y1 = step.kinematics_at(seg.theta_end);
         let speed = (y0[2].hypot(y0[3])).max(y1[2].hypot(y1[3]));
         let n = ((speed * duration / h_cell).ceil() as usize).clamp(1, 100_000);
         let dt = duration / n as f64;
         let population = u8::from(seg.impacts_before > 0);
         for k in 0..n {
             let theta = seg.theta_end * (k as f64 + 0.5) / n as f64;
-            let y = step.at(theta);
+            let y = step.kinematics_at(theta);
             let Some(cell) = grid.cell(&Point2::new(y[0], y[1])) else { continue };
             match self.residence.last_mut() {
                 Some(r) if r.cell == cell && r.population == population => {

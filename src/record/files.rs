@@ -23,6 +23,11 @@ use crate::scene::Scene;
 use crate::track::{Fate, ImpactEvent};
 use crate::world::World;
 
+/// Points (or impact cells) gathered before a batch is appended to its file: appends rewrite and
+/// recompress the partly filled last chunk of every dataset, so appending in large batches keeps
+/// compression cost linear. About 10 MB of memory at most per file.
+const FLUSH_POINTS: usize = 150_000;
+
 impl From<VtkHdfError> for RecordError {
     fn from(e: VtkHdfError) -> Self {
         RecordError::File { path: PathBuf::new(), message: e.to_string() }
@@ -144,7 +149,6 @@ impl TrajectoryRecorder {
 impl Recorder for TrajectoryRecorder {
     fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
         let b = &mut self.batch;
-        b.clear();
         let mut points = Vec::new();
         for r in results {
             points.clear();
@@ -166,12 +170,16 @@ impl Recorder for TrajectoryRecorder {
                 push(&mut b.cell_data[k], c, r);
             }
         }
-        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        if b.n_points() >= FLUSH_POINTS {
+            self.writer.as_mut().expect("not finished").append_cells(b)?;
+            b.clear();
+        }
         Ok(())
     }
 
     fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        let w = self.writer.take().expect("finished once");
+        let mut w = self.writer.take().expect("finished once");
+        w.append_cells(&self.batch)?;
         let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
         Ok(vec![("trajectories".into(), path)])
     }
@@ -194,19 +202,22 @@ impl ImpactRecorder {
 impl Recorder for ImpactRecorder {
     fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
         let b = &mut self.batch;
-        b.clear();
         for e in results.iter().flat_map(|r| &r.impacts) {
             b.push_vertex(e.point);
             for (k, c) in IMPACT_COLUMNS.iter().enumerate() {
                 push(&mut b.point_data[k], c, e);
             }
         }
-        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        if b.n_points() >= FLUSH_POINTS / 4 {
+            self.writer.as_mut().expect("not finished").append_cells(b)?;
+            b.clear();
+        }
         Ok(())
     }
 
     fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        let w = self.writer.take().expect("finished once");
+        let mut w = self.writer.take().expect("finished once");
+        w.append_cells(&self.batch)?;
         let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
         Ok(vec![("impacts".into(), path)])
     }
@@ -276,4 +287,24 @@ pub fn recorders_for(scene: &Scene, world: &World, out_dir: &Path) -> Result<Vec
         v.push(Box::new(ConcentrationRecorder::new(out_dir.join(&c.file), grid, norm, prov.clone())));
     }
     Ok(v)
+}
+
+impl Drop for TrajectoryRecorder {
+    /// Dropped without `finish` (the run failed): append what is buffered; the writer then
+    /// closes the file as a valid partial file (`complete = 0`).
+    fn drop(&mut self) {
+        if let Some(w) = self.writer.as_mut() {
+            let _ = w.append_cells(&self.batch);
+        }
+    }
+}
+
+impl Drop for ImpactRecorder {
+    /// Dropped without `finish` (the run failed): append what is buffered; the writer then
+    /// closes the file as a valid partial file (`complete = 0`).
+    fn drop(&mut self) {
+        if let Some(w) = self.writer.as_mut() {
+            let _ = w.append_cells(&self.batch);
+        }
+    }
 }
