@@ -13,7 +13,10 @@ use ricochet::carrier::grid::{GasDefaults, GridError, GridField};
 use ricochet::record::vtkhdf::*;
 use ricochet::state::{Point2, Vec2};
 
-const AIR: GasDefaults = GasDefaults { density: 1.2, viscosity: 1.8e-5 };
+const AIR: GasDefaults = GasDefaults {
+    density: 1.2,
+    viscosity: 1.8e-5,
+};
 
 // ------------------------------------------------------------------------ python helpers --
 
@@ -30,9 +33,11 @@ fn require_vtk() -> bool {
 }
 
 fn validator() -> PathBuf {
-    std::env::var_os("RICOCHET_VALIDATOR").map(PathBuf::from).unwrap_or_else(|| {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/validate_vtkhdf.py")
-    })
+    std::env::var_os("RICOCHET_VALIDATOR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/validate_vtkhdf.py")
+        })
 }
 
 /// Whether python3 with h5py and vtk, and the validator script, are there. Panics when they
@@ -70,14 +75,22 @@ fn validate(path: &Path, no_locking: bool) -> String {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(out.status.success(), "validator failed on {}:\n{text}", path.display());
+    assert!(
+        out.status.success(),
+        "validator failed on {}:\n{text}",
+        path.display()
+    );
     assert!(text.contains("RESULT: OK"), "{text}");
     text
 }
 
 /// Run a python snippet with the file as argv[1]; returns stdout, panics on failure.
 fn python(code: &str, path: &Path) -> String {
-    let out = Command::new("python3").args(["-c", code]).arg(path).output().expect("python3");
+    let out = Command::new("python3")
+        .args(["-c", code])
+        .arg(path)
+        .output()
+        .expect("python3");
     assert!(
         out.status.success(),
         "python failed:\n{}{}",
@@ -118,8 +131,9 @@ fn poly_layout() -> GridLayout {
 
 /// Cell `c` of the poly-line fixture: `n` points, point values derived from (c, k).
 fn push_poly(b: &mut CellBatch, c: usize, n: usize) {
-    let pts: Vec<Point2> =
-        (0..n).map(|k| Point2::new(0.1 * c as f64 + 0.01 * k as f64, -0.3 + 0.7 * k as f64)).collect();
+    let pts: Vec<Point2> = (0..n)
+        .map(|k| Point2::new(0.1 * c as f64 + 0.01 * k as f64, -0.3 + 0.7 * k as f64))
+        .collect();
     b.push_poly_line(&pts);
     for k in 0..n {
         let (c, k) = (c as f64, k as f64);
@@ -156,7 +170,10 @@ fn check_poly_contents(g: &GridContents, n_cells: usize) {
     assert_eq!(g.points, pts);
     let pd = &g.point_data;
     assert_eq!(pd.keys().collect::<Vec<_>>(), ["time", "velocity"]);
-    assert_eq!((pd["velocity"].components, &pd["velocity"].values), (3, &vel));
+    assert_eq!(
+        (pd["velocity"].components, &pd["velocity"].values),
+        (3, &vel)
+    );
     assert_eq!((pd["time"].components, &pd["time"].values), (1, &time));
     assert_eq!(pd["velocity"].scalar, Some(ScalarType::F64));
     let cd = &g.cell_data;
@@ -169,14 +186,21 @@ fn check_poly_contents(g: &GridContents, n_cells: usize) {
     assert_eq!(cd["particle_id"].scalar, Some(ScalarType::I64));
     assert_eq!(cd["fate"].scalar, Some(ScalarType::I32));
     assert_eq!(cd["impacts"].scalar, Some(ScalarType::U8));
-    for c in 0..n_cells {
-        assert_eq!(g.cell_points(c).unwrap().len(), sizes[c]);
+    for (c, &n) in sizes.iter().enumerate() {
+        assert_eq!(g.cell_points(c).unwrap().len(), n);
     }
 }
 
 fn type_descriptor(path: &Path) -> TypeDescriptor {
     let f = hdf5::File::open(path).unwrap();
-    f.group("VTKHDF").unwrap().attr("Type").unwrap().dtype().unwrap().to_descriptor().unwrap()
+    f.group("VTKHDF")
+        .unwrap()
+        .attr("Type")
+        .unwrap()
+        .dtype()
+        .unwrap()
+        .to_descriptor()
+        .unwrap()
 }
 
 // -------------------------------------------------------------------------------- tests --
@@ -215,7 +239,10 @@ fn poly_line_grid_round_trips_exactly_and_vtk_reads_it() {
     // Type: fixed-length ASCII of exactly 16 bytes (what ParaView < 6.0 needs).
     assert_eq!(type_descriptor(&path), TypeDescriptor::FixedAscii(16));
     if python_ready() {
-        assert_eq!(python(TYPE_CHECK_PY, &path).trim(), "16 False True UnstructuredGrid");
+        assert_eq!(
+            python(TYPE_CHECK_PY, &path).trim(),
+            "16 False True UnstructuredGrid"
+        );
         let out = validate(&path, false);
         assert!(out.contains("points=8 cells=3"), "{out}");
         // h5py reads the provenance too
@@ -237,7 +264,11 @@ fn vertex_grid_round_trips_exactly_and_vtk_reads_it() {
         .point("body_id", ScalarType::I32, 1)
         .point("regime", ScalarType::U8, 1);
     let mut b = CellBatch::new(&layout);
-    let pts = [Point2::new(0.05, 0.0), Point2::new(0.0, 0.05), Point2::new(-0.035, 0.035)];
+    let pts = [
+        Point2::new(0.05, 0.0),
+        Point2::new(0.0, 0.05),
+        Point2::new(-0.035, 0.035),
+    ];
     for (k, p) in pts.iter().enumerate() {
         b.push_vertex(*p);
         let n = p.coords / p.coords.norm();
@@ -290,9 +321,16 @@ fn image_data_round_trips_exactly_and_vtk_reads_it() {
     let (nx, ny) = (4, 3);
     let grid = ImageGrid::planar(-0.3, 0.1, 0.05, 0.025, nx, ny);
     let conc: Vec<f64> = (0..nx * ny).map(|k| k as f64 * 0.5).collect();
-    let vel: Vec<f64> = (0..nx * ny).flat_map(|k| [k as f64, -(k as f64), 0.0]).collect();
-    write_image_data(&path, &grid, &[("concentration", 1, &conc), ("velocity", 3, &vel)], &prov())
-        .unwrap();
+    let vel: Vec<f64> = (0..nx * ny)
+        .flat_map(|k| [k as f64, -(k as f64), 0.0])
+        .collect();
+    write_image_data(
+        &path,
+        &grid,
+        &[("concentration", 1, &conc), ("velocity", 3, &vel)],
+        &prov(),
+    )
+    .unwrap();
     assert!(!dir.path().join("conc.hdf.tmp").exists());
     let img = read_image_data(&path).unwrap();
     assert_eq!(img.version, [1, 0]);
@@ -304,7 +342,10 @@ fn image_data_round_trips_exactly_and_vtk_reads_it() {
     assert_eq!(img.provenance["command_line"], prov().command_line);
     assert_eq!(type_descriptor(&path), TypeDescriptor::FixedAscii(9));
     if python_ready() {
-        assert_eq!(python(TYPE_CHECK_PY, &path).trim(), "9 False True ImageData");
+        assert_eq!(
+            python(TYPE_CHECK_PY, &path).trim(),
+            "9 False True ImageData"
+        );
         let shapes = python(
             "import sys,h5py; g=h5py.File(sys.argv[1],'r')['VTKHDF']; \
              print(g['PointData/concentration'].shape, g['PointData/velocity'].shape, \
@@ -376,7 +417,10 @@ fn temp_file_of_a_killed_writer_is_valid_and_the_final_name_never_half_written()
         // after every append the file on disk (read by another process) is valid and whole
         let out = validate(&tmp, true);
         let n_points: usize = SIZES[..=c].iter().sum();
-        assert!(out.contains(&format!("points={n_points} cells={}", c + 1)), "{out}");
+        assert!(
+            out.contains(&format!("points={n_points} cells={}", c + 1)),
+            "{out}"
+        );
         assert!(!path.exists());
     }
     // a killed process never closes nor renames: the final name does not exist
@@ -391,22 +435,47 @@ fn layout_and_batch_errors_name_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.hdf");
     let layout = GridLayout::new().point("a.b", ScalarType::F64, 1);
-    let e = UnstructuredGridWriter::create(&path, layout, &prov()).err().unwrap();
-    assert!(e.to_string().contains("bad.hdf") && e.to_string().contains("a.b"), "{e}");
-    let layout = GridLayout::new().cell("x", ScalarType::F64, 1).cell("x", ScalarType::I64, 1);
+    let e = UnstructuredGridWriter::create(&path, layout, &prov())
+        .err()
+        .unwrap();
+    assert!(
+        e.to_string().contains("bad.hdf") && e.to_string().contains("a.b"),
+        "{e}"
+    );
+    let layout = GridLayout::new()
+        .cell("x", ScalarType::F64, 1)
+        .cell("x", ScalarType::I64, 1);
     assert!(UnstructuredGridWriter::create(&path, layout, &prov()).is_err());
     assert!(!path.exists() && !dir.path().join("bad.hdf.tmp").exists());
 
     let mut w = UnstructuredGridWriter::create(&path, GridLayout::new(), &prov()).unwrap();
     let mut b = w.new_batch();
-    b.push_cell(CellType::Vertex, &[Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)]);
-    assert!(w.append_cells(&b).unwrap_err().to_string().contains("vertex"));
+    b.push_cell(
+        CellType::Vertex,
+        &[Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)],
+    );
+    assert!(
+        w.append_cells(&b)
+            .unwrap_err()
+            .to_string()
+            .contains("vertex")
+    );
     b.clear();
     b.push_poly_line(&[]);
-    assert!(w.append_cells(&b).unwrap_err().to_string().contains("no points"));
+    assert!(
+        w.append_cells(&b)
+            .unwrap_err()
+            .to_string()
+            .contains("no points")
+    );
     b.clear();
     b.push_poly_line(&[Point2::new(f64::NAN, 0.0)]);
-    assert!(w.append_cells(&b).unwrap_err().to_string().contains("not finite"));
+    assert!(
+        w.append_cells(&b)
+            .unwrap_err()
+            .to_string()
+            .contains("not finite")
+    );
     assert_eq!(w.finish().unwrap(), path);
     assert!(read_unstructured_grid(&path).unwrap().points.is_empty());
 
@@ -431,14 +500,23 @@ fn carrier_field_from_file_interpolates_a_linear_field_exactly() {
     let rho = |p: Point2| 1.2 + 0.5 * p.x - 0.25 * p.y;
     let (nx, ny) = (7, 5);
     // a non-zero extent start: node (i, j) at origin + (i0 + i, j0 + j)·h
-    let grid =
-        ImageGrid { origin: [-0.2, -0.1, 0.0], spacing: [0.05, 0.04, 1.0], extent: [2, 8, 1, 5, 0, 0] };
-    let nodes: Vec<Point2> =
-        (0..ny).flat_map(|j| (0..nx).map(move |i| (i, j))).map(|(i, j)| grid.node(i, j)).collect();
+    let grid = ImageGrid {
+        origin: [-0.2, -0.1, 0.0],
+        spacing: [0.05, 0.04, 1.0],
+        extent: [2, 8, 1, 5, 0, 0],
+    };
+    let nodes: Vec<Point2> = (0..ny)
+        .flat_map(|j| (0..nx).map(move |i| (i, j)))
+        .map(|(i, j)| grid.node(i, j))
+        .collect();
     // k = 2 velocity on purpose (k = 3 is the usual layout)
     let vel: Vec<f64> = nodes.iter().flat_map(|&p| [u(p).x, u(p).y]).collect();
     let dens: Vec<f64> = nodes.iter().map(|&p| rho(p)).collect();
-    write_field(&path, &grid, &[("velocity", 2, &vel), ("density", 1, &dens)]);
+    write_field(
+        &path,
+        &grid,
+        &[("velocity", 2, &vel), ("density", 1, &dens)],
+    );
     let f = GridField::open(&path, AIR).unwrap();
     let (lo, hi) = f.bounds();
     assert!((lo - Point2::new(-0.1, -0.06)).norm() < 1e-15, "{lo}");
@@ -476,7 +554,10 @@ fn bad_carrier_files_give_errors_naming_the_file_and_the_fault() {
     b.push_vertex(Point2::new(0.0, 0.0));
     write_unstructured_grid(&d("ug.hdf"), GridLayout::new(), &b, &prov()).unwrap();
     let e = open_err(&d("ug.hdf")).to_string();
-    assert!(e.contains("ug.hdf") && e.contains("UnstructuredGrid") && e.contains("ImageData"), "{e}");
+    assert!(
+        e.contains("ug.hdf") && e.contains("UnstructuredGrid") && e.contains("ImageData"),
+        "{e}"
+    );
 
     write_field(&d("novel.hdf"), &grid, &[("pressure", 1, &[0.0; 6])]);
     let e = open_err(&d("novel.hdf"));
@@ -484,10 +565,16 @@ fn bad_carrier_files_give_errors_naming_the_file_and_the_fault() {
     assert!(e.to_string().contains("novel.hdf") && e.to_string().contains("velocity"));
 
     write_field(&d("k1.hdf"), &grid, &[("velocity", 1, &[0.0; 6])]);
-    assert!(matches!(open_err(&d("k1.hdf")), GridError::VelocityComponents { components: 1, .. }));
+    assert!(matches!(
+        open_err(&d("k1.hdf")),
+        GridError::VelocityComponents { components: 1, .. }
+    ));
 
     // two different z-layers: a 3-D field (two identical layers would be a planar one)
-    let thick = ImageGrid { extent: [0, 2, 0, 1, 0, 1], ..grid };
+    let thick = ImageGrid {
+        extent: [0, 2, 0, 1, 0, 1],
+        ..grid
+    };
     let v3d: Vec<f64> = (0..36).map(|k| k as f64).collect();
     write_field(&d("nz2.hdf"), &thick, &[("velocity", 3, &v3d)]);
     let e = open_err(&d("nz2.hdf"));
@@ -498,14 +585,31 @@ fn bad_carrier_files_give_errors_naming_the_file_and_the_fault() {
     write_field(&d("inf.hdf"), &grid, &[("velocity", 3, &v)]);
     let e = open_err(&d("inf.hdf"));
     assert!(matches!(e, GridError::NonFinite { i: 1, j: 1, .. }), "{e}");
-    assert!(e.to_string().contains("inf.hdf") && e.to_string().contains("(1, 1)"), "{e}");
+    assert!(
+        e.to_string().contains("inf.hdf") && e.to_string().contains("(1, 1)"),
+        "{e}"
+    );
 
     let thin = ImageGrid::planar(0.0, 0.0, 0.1, 0.1, 3, 1);
     write_field(&d("thin.hdf"), &thin, &[("velocity", 3, &[1.0; 9])]);
-    assert!(matches!(open_err(&d("thin.hdf")), GridError::TooFewNodes { axis: 'y', n: 1, .. }));
+    assert!(matches!(
+        open_err(&d("thin.hdf")),
+        GridError::TooFewNodes {
+            axis: 'y',
+            n: 1,
+            ..
+        }
+    ));
 
-    write_field(&d("mu.hdf"), &grid, &[("velocity", 3, &vel3), ("viscosity", 1, &[-1.0; 6])]);
-    assert!(matches!(open_err(&d("mu.hdf")), GridError::NonPositive { .. }));
+    write_field(
+        &d("mu.hdf"),
+        &grid,
+        &[("velocity", 3, &vel3), ("viscosity", 1, &[-1.0; 6])],
+    );
+    assert!(matches!(
+        open_err(&d("mu.hdf")),
+        GridError::NonPositive { .. }
+    ));
 
     // spacing ≤ 0: the writer refuses it, so edit a valid file's attribute
     write_field(&d("dx0.hdf"), &grid, &[("velocity", 3, &vel3)]);
@@ -516,14 +620,23 @@ fn bad_carrier_files_give_errors_naming_the_file_and_the_fault() {
     }
     let e = open_err(&d("dx0.hdf"));
     assert!(matches!(e, GridError::Geometry { .. }), "{e}");
-    assert!(e.to_string().contains("dx0.hdf") && e.to_string().contains("Spacing"), "{e}");
+    assert!(
+        e.to_string().contains("dx0.hdf") && e.to_string().contains("Spacing"),
+        "{e}"
+    );
 
     // bad scene defaults are reported too
     write_field(&d("ok.hdf"), &grid, &[("velocity", 3, &vel3)]);
-    let bad = GasDefaults { density: 0.0, viscosity: 1.8e-5 };
+    let bad = GasDefaults {
+        density: 0.0,
+        viscosity: 1.8e-5,
+    };
     assert!(matches!(
         GridField::open(&d("ok.hdf"), bad).unwrap_err(),
-        GridError::BadDefault { what: "density", .. }
+        GridError::BadDefault {
+            what: "density",
+            ..
+        }
     ));
     assert!(GridField::open(&d("ok.hdf"), AIR).is_ok());
 }
@@ -533,13 +646,30 @@ fn bad_carrier_files_give_errors_naming_the_file_and_the_fault() {
 fn write_raw_field(path: &Path, shape: &[usize], nz: usize) {
     let f = hdf5::File::create(path).unwrap();
     let g = f.create_group("VTKHDF").unwrap();
-    g.new_attr_builder().with_data(&[1i64, 0]).create("Version").unwrap();
+    g.new_attr_builder()
+        .with_data(&[1i64, 0])
+        .create("Version")
+        .unwrap();
     let t = hdf5::types::FixedAscii::<9>::from_ascii(b"ImageData").unwrap();
-    g.new_attr::<hdf5::types::FixedAscii<9>>().shape(()).create("Type").unwrap().write_scalar(&t).unwrap();
+    g.new_attr::<hdf5::types::FixedAscii<9>>()
+        .shape(())
+        .create("Type")
+        .unwrap()
+        .write_scalar(&t)
+        .unwrap();
     let ext = [0i64, 3, 0, 2, 0, nz as i64 - 1];
-    g.new_attr_builder().with_data(&ext).create("WholeExtent").unwrap();
-    g.new_attr_builder().with_data(&[0.0f64, 0.0, 0.0]).create("Origin").unwrap();
-    g.new_attr_builder().with_data(&[0.5f64, 0.25, 0.5]).create("Spacing").unwrap();
+    g.new_attr_builder()
+        .with_data(&ext)
+        .create("WholeExtent")
+        .unwrap();
+    g.new_attr_builder()
+        .with_data(&[0.0f64, 0.0, 0.0])
+        .create("Origin")
+        .unwrap();
+    g.new_attr_builder()
+        .with_data(&[0.5f64, 0.25, 0.5])
+        .create("Spacing")
+        .unwrap();
     let pd = g.create_group("PointData").unwrap();
     g.create_group("CellData").unwrap();
     g.create_group("FieldData").unwrap();
@@ -554,7 +684,10 @@ fn write_raw_field(path: &Path, shape: &[usize], nz: usize) {
         }
     }
     let arr = ndarray::ArrayD::from_shape_vec(shape.to_vec(), v).unwrap();
-    pd.new_dataset_builder().with_data(&arr).create("velocity").unwrap();
+    pd.new_dataset_builder()
+        .with_data(&arr)
+        .create("velocity")
+        .unwrap();
 }
 
 #[test]

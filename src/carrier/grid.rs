@@ -77,7 +77,9 @@ pub enum GridError {
         components: usize,
     },
     /// The grid is not planar.
-    #[error("carrier field {path}: {nz} distinct layers along z (a 2-D field needs nz = 1, or 2 identical layers)")]
+    #[error(
+        "carrier field {path}: {nz} distinct layers along z (a 2-D field needs nz = 1, or 2 identical layers)"
+    )]
     NotPlanar {
         /// The file.
         path: PathBuf,
@@ -169,7 +171,12 @@ impl GridField {
         let img = read_image_data(path)?;
         let p = path.to_path_buf();
         let identity = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-        if img.direction.iter().zip(identity).any(|(a, b)| (a - b).abs() > 1e-12) {
+        if img
+            .direction
+            .iter()
+            .zip(identity)
+            .any(|(a, b)| (a - b).abs() > 1e-12)
+        {
             return Err(GridError::Geometry {
                 path: p,
                 what: format!("Direction {:?} is not the identity", img.direction),
@@ -180,13 +187,21 @@ impl GridField {
             return Err(GridError::NotPlanar { path: p, nz });
         }
         let mut arrays = img.point_data;
-        let vel = arrays.remove("velocity").ok_or(GridError::MissingVelocity { path: p.clone() })?;
+        let vel = arrays
+            .remove("velocity")
+            .ok_or(GridError::MissingVelocity { path: p.clone() })?;
         if vel.components != 2 && vel.components != 3 {
-            return Err(GridError::VelocityComponents { path: p, components: vel.components });
+            return Err(GridError::VelocityComponents {
+                path: p,
+                components: vel.components,
+            });
         }
         let k = vel.components;
-        let velocity: Vec<Vec2> =
-            vel.values.chunks_exact(k).map(|c| Vec2::new(c[0], c[1])).collect();
+        let velocity: Vec<Vec2> = vel
+            .values
+            .chunks_exact(k)
+            .map(|c| Vec2::new(c[0], c[1]))
+            .collect();
         let mut scalar = |name: &str| match arrays.remove(name) {
             None => Ok(None),
             Some(a) if a.components == 1 => Ok(Some(a.values)),
@@ -261,26 +276,48 @@ impl GridField {
                 what: format!("Origin {:?} is not finite", grid.origin),
             });
         }
-        for (what, value) in [("density", defaults.density), ("viscosity", defaults.viscosity)] {
+        for (what, value) in [
+            ("density", defaults.density),
+            ("viscosity", defaults.viscosity),
+        ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(GridError::BadDefault { path, what, value });
             }
         }
         let node = |idx: usize| (idx % nx, idx / nx);
-        if let Some(idx) = velocity.iter().position(|v| !(v.x.is_finite() && v.y.is_finite())) {
+        if let Some(idx) = velocity
+            .iter()
+            .position(|v| !(v.x.is_finite() && v.y.is_finite()))
+        {
             let (i, j) = node(idx);
-            return Err(GridError::NonFinite { path, array: "velocity".into(), i, j });
+            return Err(GridError::NonFinite {
+                path,
+                array: "velocity".into(),
+                i,
+                j,
+            });
         }
         for (name, arr) in [("density", &density), ("viscosity", &viscosity)] {
             let Some(arr) = arr else { continue };
             if let Some(idx) = arr.iter().position(|v| !v.is_finite()) {
                 let (i, j) = node(idx);
-                return Err(GridError::NonFinite { path, array: name.into(), i, j });
+                return Err(GridError::NonFinite {
+                    path,
+                    array: name.into(),
+                    i,
+                    j,
+                });
             }
             if let Some(idx) = arr.iter().position(|&v| v <= 0.0) {
                 let (i, j) = node(idx);
                 let value = arr[idx];
-                return Err(GridError::NonPositive { path, array: name.into(), i, j, value });
+                return Err(GridError::NonPositive {
+                    path,
+                    array: name.into(),
+                    i,
+                    j,
+                    value,
+                });
             }
         }
         let first = grid.node(0, 0);
@@ -389,7 +426,10 @@ impl CarrierField for GridField {
         let cell = self.locate(p);
         GasSample {
             velocity: Vec2::new(self.bilinear(&self.ux, cell), self.bilinear(&self.uy, cell)),
-            density: self.density.as_ref().map_or(self.defaults.density, |f| self.bilinear(f, cell)),
+            density: self
+                .density
+                .as_ref()
+                .map_or(self.defaults.density, |f| self.bilinear(f, cell)),
             viscosity: self
                 .viscosity
                 .as_ref()
@@ -400,7 +440,9 @@ impl CarrierField for GridField {
     /// Bilinear interpolation of the finite-difference node vorticity (computed on first call);
     /// clamped to the border outside the grid.
     fn vorticity(&self, p: &Point2) -> f64 {
-        let w = self.node_vorticity.get_or_init(|| self.compute_node_vorticity());
+        let w = self
+            .node_vorticity
+            .get_or_init(|| self.compute_node_vorticity());
         self.bilinear(w, self.locate(p))
     }
 }
@@ -409,11 +451,16 @@ impl CarrierField for GridField {
 mod tests {
     use super::*;
 
-    const AIR: GasDefaults = GasDefaults { density: 1.2, viscosity: 1.8e-5 };
+    const AIR: GasDefaults = GasDefaults {
+        density: 1.2,
+        viscosity: 1.8e-5,
+    };
 
     fn field_from(grid: &ImageGrid, u: impl Fn(Point2) -> Vec2) -> GridField {
         let [nx, ny, _] = grid.dims();
-        let vel = (0..ny).flat_map(|j| (0..nx).map(move |i| (i, j))).map(|(i, j)| u(grid.node(i, j)));
+        let vel = (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .map(|(i, j)| u(grid.node(i, j)));
         GridField::from_nodes(grid, vel.collect(), None, None, AIR).unwrap()
     }
 
@@ -422,8 +469,8 @@ mod tests {
         let mut pts = Vec::new();
         for a in 0..17 {
             for b in 0..13 {
-                // golden-ratio offsets keep the points off any regular grid
-                let fx = (a as f64 + 0.5 + 0.318 * ((a * 7 + b) % 5) as f64) / 18.6;
+                // irregular offsets keep the points off any regular grid
+                let fx = (a as f64 + 0.5 + 0.37 * ((a * 7 + b) % 5) as f64) / 18.6;
                 let fy = (b as f64 + 0.5 + 0.271 * ((b * 3 + a) % 4) as f64) / 14.1;
                 pts.push(Point2::new(x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)));
             }
@@ -438,9 +485,17 @@ mod tests {
         let grid = ImageGrid::planar(-0.4, 0.1, 0.07, 0.05, 9, 7);
         let f = field_from(&grid, u);
         let (lo, hi) = f.bounds();
-        for p in probe_points(lo.x, hi.x, lo.y, hi.y).into_iter().chain([lo, hi]) {
+        for p in probe_points(lo.x, hi.x, lo.y, hi.y)
+            .into_iter()
+            .chain([lo, hi])
+        {
             let s = f.sample(&p);
-            assert!((s.velocity - u(p)).norm() < 1e-12, "{p:?}: {:?} vs {:?}", s.velocity, u(p));
+            assert!(
+                (s.velocity - u(p)).norm() < 1e-12,
+                "{p:?}: {:?} vs {:?}",
+                s.velocity,
+                u(p)
+            );
             assert!((f.vorticity(&p) - (c - b)).abs() < 1e-12);
             assert_eq!(s.density, AIR.density);
             assert_eq!(s.viscosity, AIR.viscosity);
@@ -453,7 +508,10 @@ mod tests {
         let grid = ImageGrid::planar(0.0, 0.0, 0.1, 0.1, 5, 4);
         let f = field_from(&grid, u);
         let (lo, hi) = f.bounds();
-        assert_eq!((lo, hi), (Point2::new(0.0, 0.0), Point2::new(0.4, 0.30000000000000004)));
+        assert_eq!(
+            (lo, hi),
+            (Point2::new(0.0, 0.0), Point2::new(0.4, 0.30000000000000004))
+        );
         let outside = Point2::new(-1.0, 0.2);
         assert!(!f.contains(&outside));
         let border = Point2::new(0.0, 0.2);
@@ -479,7 +537,10 @@ mod tests {
         let (r, u) = (0.05, 200.0);
         let rho2 = p.x * p.x + p.y * p.y;
         let k = r * r / (rho2 * rho2);
-        Vec2::new(u * (1.0 - k * (p.x * p.x - p.y * p.y)), -2.0 * u * k * p.x * p.y)
+        Vec2::new(
+            u * (1.0 - k * (p.x * p.x - p.y * p.y)),
+            -2.0 * u * k * p.x * p.y,
+        )
     }
 
     /// Least-squares slope of log(err) against log(h).
@@ -502,7 +563,10 @@ mod tests {
             let h = (x1 - x0) / (n - 1) as f64;
             let grid = ImageGrid::planar(x0, y0, h, h, n, n);
             let f = field_from(&grid, cylinder);
-            let err_v = pts.iter().map(|p| (f.sample(p).velocity - cylinder(*p)).norm()).fold(0.0, f64::max);
+            let err_v = pts
+                .iter()
+                .map(|p| (f.sample(p).velocity - cylinder(*p)).norm())
+                .fold(0.0, f64::max);
             // potential flow: the exact vorticity is 0
             let err_w = pts.iter().map(|p| f.vorticity(p).abs()).fold(0.0, f64::max);
             hs.push(h);
@@ -510,8 +574,14 @@ mod tests {
             ew.push(err_w);
         }
         let (sv, sw) = (slope(&hs, &ev), slope(&hs, &ew));
-        assert!((1.8..2.2).contains(&sv), "velocity error slope {sv}, errors {ev:?}");
-        assert!((1.8..2.3).contains(&sw), "vorticity error slope {sw}, errors {ew:?}");
+        assert!(
+            (1.8..2.2).contains(&sv),
+            "velocity error slope {sv}, errors {ev:?}"
+        );
+        assert!(
+            (1.8..2.3).contains(&sw),
+            "vorticity error slope {sw}, errors {ew:?}"
+        );
         // and the errors are small on the finest grid (relative to U = 200 m/s, U/R = 4000 1/s)
         assert!(ev[3] < 1e-2 * 200.0, "{ev:?}");
         assert!(ew[3] < 1e-2 * 4000.0, "{ew:?}");
@@ -536,14 +606,27 @@ mod tests {
         assert!(matches!(e, GridError::NonFinite { i: 2, j: 1, .. }), "{e}");
         let one = ImageGrid::planar(0.0, 0.0, 0.1, 0.1, 1, 3);
         let e = GridField::from_nodes(&one, vec![Vec2::zeros(); 3], None, None, AIR).unwrap_err();
-        assert!(matches!(e, GridError::TooFewNodes { axis: 'x', n: 1, .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                GridError::TooFewNodes {
+                    axis: 'x',
+                    n: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
         let flat = ImageGrid::planar(0.0, 0.0, 0.0, 0.1, 2, 2);
         let e = GridField::from_nodes(&flat, vec![Vec2::zeros(); 4], None, None, AIR).unwrap_err();
         assert!(matches!(e, GridError::Geometry { .. }), "{e}");
         let rho = vec![1.0, 1.0, 0.0, 1.0];
         let e = GridField::from_nodes(&flat_ok(), vec![Vec2::zeros(); 4], Some(rho), None, AIR)
             .unwrap_err();
-        assert!(matches!(e, GridError::NonPositive { i: 0, j: 1, .. }), "{e}");
+        assert!(
+            matches!(e, GridError::NonPositive { i: 0, j: 1, .. }),
+            "{e}"
+        );
     }
 
     fn flat_ok() -> ImageGrid {

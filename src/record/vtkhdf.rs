@@ -112,16 +112,26 @@ trait Ctx<T> {
 
 impl<T> Ctx<T> for hdf5::Result<T> {
     fn ctx(self, path: &Path, what: impl FnOnce() -> String) -> Result<T, VtkHdfError> {
-        self.map_err(|source| VtkHdfError::Hdf5 { path: path.to_path_buf(), what: what(), source })
+        self.map_err(|source| VtkHdfError::Hdf5 {
+            path: path.to_path_buf(),
+            what: what(),
+            source,
+        })
     }
 }
 
 fn invalid(path: &Path, what: impl Into<String>) -> VtkHdfError {
-    VtkHdfError::Invalid { path: path.to_path_buf(), what: what.into() }
+    VtkHdfError::Invalid {
+        path: path.to_path_buf(),
+        what: what.into(),
+    }
 }
 
 fn format_err(path: &Path, what: impl Into<String>) -> VtkHdfError {
-    VtkHdfError::Format { path: path.to_path_buf(), what: what.into() }
+    VtkHdfError::Format {
+        path: path.to_path_buf(),
+        what: what.into(),
+    }
 }
 
 // ------------------------------------------------------------------------------ provenance --
@@ -178,9 +188,12 @@ impl Provenance {
 /// strings cannot hold them).
 fn write_str_attr(loc: &Group, name: &str, value: &str, path: &Path) -> Result<(), VtkHdfError> {
     let clean: String = value.chars().filter(|&c| c != '\0').collect();
-    let v: VarLenUnicode = clean
-        .parse()
-        .map_err(|e| invalid(path, format!("attribute {name}: not storable as a string: {e}")))?;
+    let v: VarLenUnicode = clean.parse().map_err(|e| {
+        invalid(
+            path,
+            format!("attribute {name}: not storable as a string: {e}"),
+        )
+    })?;
     loc.new_attr::<VarLenUnicode>()
         .shape(())
         .create(name)
@@ -205,7 +218,9 @@ fn write_type_attr<const N: usize>(g: &Group, ty: &str, path: &Path) -> Result<(
 /// Create `/VTKHDF` with `Version = [1, 0]`, `Type`, and empty `PointData`, `CellData`,
 /// `FieldData` groups.
 fn create_root(file: &File, ty: VtkType, path: &Path) -> Result<Group, VtkHdfError> {
-    let root = file.create_group("VTKHDF").ctx(path, || "create group /VTKHDF".into())?;
+    let root = file
+        .create_group("VTKHDF")
+        .ctx(path, || "create group /VTKHDF".into())?;
     root.new_attr_builder()
         .with_data(&[1i64, 0])
         .create("Version")
@@ -215,7 +230,8 @@ fn create_root(file: &File, ty: VtkType, path: &Path) -> Result<Group, VtkHdfErr
         VtkType::ImageData => write_type_attr::<9>(&root, "ImageData", path)?,
     }
     for g in ["PointData", "CellData", "FieldData"] {
-        root.create_group(g).ctx(path, || format!("create group /VTKHDF/{g}"))?;
+        root.create_group(g)
+            .ctx(path, || format!("create group /VTKHDF/{g}"))?;
     }
     Ok(root)
 }
@@ -228,7 +244,10 @@ enum VtkType {
 
 /// `<final>.tmp` beside the final path.
 pub fn temp_path(final_path: &Path) -> PathBuf {
-    let mut name = final_path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = final_path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".tmp");
     final_path.with_file_name(name)
 }
@@ -294,14 +313,22 @@ impl GridLayout {
     /// Add a point array.
     #[must_use]
     pub fn point(mut self, name: &str, scalar: ScalarType, components: usize) -> Self {
-        self.point_arrays.push(ArraySpec { name: name.into(), scalar, components });
+        self.point_arrays.push(ArraySpec {
+            name: name.into(),
+            scalar,
+            components,
+        });
         self
     }
 
     /// Add a cell array.
     #[must_use]
     pub fn cell(mut self, name: &str, scalar: ScalarType, components: usize) -> Self {
-        self.cell_arrays.push(ArraySpec { name: name.into(), scalar, components });
+        self.cell_arrays.push(ArraySpec {
+            name: name.into(),
+            scalar,
+            components,
+        });
         self
     }
 
@@ -338,7 +365,9 @@ fn check_array_name(name: &str) -> Result<(), String> {
     if name.is_empty() {
         Err("empty array name".into())
     } else if name.contains('/') || name.contains('.') {
-        Err(format!("array name {name:?} contains '/' or '.' (not allowed by VTKHDF)"))
+        Err(format!(
+            "array name {name:?} contains '/' or '.' (not allowed by VTKHDF)"
+        ))
     } else {
         Ok(())
     }
@@ -477,8 +506,16 @@ impl CellBatch {
             points: Vec::new(),
             cell_sizes: Vec::new(),
             cell_types: Vec::new(),
-            point_data: layout.point_arrays.iter().map(|a| ArrayData::empty(a.scalar)).collect(),
-            cell_data: layout.cell_arrays.iter().map(|a| ArrayData::empty(a.scalar)).collect(),
+            point_data: layout
+                .point_arrays
+                .iter()
+                .map(|a| ArrayData::empty(a.scalar))
+                .collect(),
+            cell_data: layout
+                .cell_arrays
+                .iter()
+                .map(|a| ArrayData::empty(a.scalar))
+                .collect(),
         }
     }
 
@@ -541,7 +578,10 @@ impl CellBatch {
             .zip(&self.cell_sizes)
             .position(|(&t, &n)| t == CellType::Vertex && n != 1)
         {
-            return Err(format!("vertex cell {k} of the batch has {} points", self.cell_sizes[k]));
+            return Err(format!(
+                "vertex cell {k} of the batch has {} points",
+                self.cell_sizes[k]
+            ));
         }
         let total: usize = self.cell_sizes.iter().sum();
         if total != self.points.len() {
@@ -550,12 +590,29 @@ impl CellBatch {
                 self.points.len()
             ));
         }
-        if let Some(k) = self.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-            return Err(format!("point {k} of the batch is not finite: {:?}", self.points[k]));
+        if let Some(k) = self
+            .points
+            .iter()
+            .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+        {
+            return Err(format!(
+                "point {k} of the batch is not finite: {:?}",
+                self.points[k]
+            ));
         }
         let groups = [
-            ("point", &layout.point_arrays, &self.point_data, self.points.len()),
-            ("cell", &layout.cell_arrays, &self.cell_data, self.cell_types.len()),
+            (
+                "point",
+                &layout.point_arrays,
+                &self.point_data,
+                self.points.len(),
+            ),
+            (
+                "cell",
+                &layout.cell_arrays,
+                &self.cell_data,
+                self.cell_types.len(),
+            ),
         ];
         for (group, specs, cols, n) in groups {
             if specs.len() != cols.len() {
@@ -608,16 +665,14 @@ fn create_resizable<T: H5Type>(
     let res = if components == 1 {
         b.chunk(CHUNK_ROWS).shape(0..).create(name)
     } else {
-        b.chunk((CHUNK_ROWS, components)).shape((0.., components)).create(name)
+        b.chunk((CHUNK_ROWS, components))
+            .shape((0.., components))
+            .create(name)
     };
     res.ctx(path, || format!("create dataset {}/{name}", g.name()))
 }
 
-fn create_resizable_as(
-    g: &Group,
-    spec: &ArraySpec,
-    path: &Path,
-) -> Result<Dataset, VtkHdfError> {
+fn create_resizable_as(g: &Group, spec: &ArraySpec, path: &Path) -> Result<Dataset, VtkHdfError> {
     match spec.scalar {
         ScalarType::F64 => create_resizable::<f64>(g, &spec.name, spec.components, path),
         ScalarType::I64 => create_resizable::<i64>(g, &spec.name, spec.components, path),
@@ -846,7 +901,9 @@ impl UnstructuredGridWriter {
     /// HDF5 error the datasets are shrunk back to the previous counts (best effort) and the
     /// error is returned.
     pub fn append_cells(&mut self, batch: &CellBatch) -> Result<(), VtkHdfError> {
-        batch.check(&self.layout).map_err(|e| invalid(&self.tmp_path, e))?;
+        batch
+            .check(&self.layout)
+            .map_err(|e| invalid(&self.tmp_path, e))?;
         if batch.is_empty() {
             return Ok(());
         }
@@ -866,7 +923,10 @@ impl UnstructuredGridWriter {
 
     fn write_batch(&self, b: &CellBatch) -> Result<(), VtkHdfError> {
         let p = &self.tmp_path;
-        let ds = self.ds.as_ref().ok_or_else(|| invalid(p, "writer already finished"))?;
+        let ds = self
+            .ds
+            .as_ref()
+            .ok_or_else(|| invalid(p, "writer already finished"))?;
         let (np0, nc0) = (self.n_points, self.n_cells);
         let flat: Vec<f64> = b.points.iter().flat_map(|q| [q.x, q.y, 0.0]).collect();
         append_rows(&ds.points, np0, &flat, 3, p)?;
@@ -884,11 +944,22 @@ impl UnstructuredGridWriter {
             .collect();
         // Offsets has n_cells + 1 rows (the leading 0).
         append_rows(&ds.offsets, nc0 + 1, &offsets, 1, p)?;
-        for ((spec, col), d) in self.layout.point_arrays.iter().zip(&b.point_data).zip(&ds.point_arrays)
+        for ((spec, col), d) in self
+            .layout
+            .point_arrays
+            .iter()
+            .zip(&b.point_data)
+            .zip(&ds.point_arrays)
         {
             append_column(d, np0, col, spec.components, p)?;
         }
-        for ((spec, col), d) in self.layout.cell_arrays.iter().zip(&b.cell_data).zip(&ds.cell_arrays) {
+        for ((spec, col), d) in self
+            .layout
+            .cell_arrays
+            .iter()
+            .zip(&b.cell_data)
+            .zip(&ds.cell_arrays)
+        {
             append_column(d, nc0, col, spec.components, p)?;
         }
         // Counts last: until they are written, readers see the previous consistent state.
@@ -938,7 +1009,9 @@ impl UnstructuredGridWriter {
         let Some(file) = self.file.take() else {
             return Err(invalid(&p, "writer already finished"));
         };
-        let mark = file.attr("complete").and_then(|a| a.write_scalar(&u8::from(complete)));
+        let mark = file
+            .attr("complete")
+            .and_then(|a| a.write_scalar(&u8::from(complete)));
         let closed = mark.and_then(|()| file.flush()).and_then(|()| file.close());
         closed.ctx(&p, || "close".into())?;
         rename_into_place(&p, &self.final_path)?;
@@ -1056,7 +1129,10 @@ pub fn write_image_data(
     for (i, &(name, comp, values)) in point_arrays.iter().enumerate() {
         check_array_name(name).map_err(|e| invalid(path, format!("point array {i}: {e}")))?;
         if !(1..=9).contains(&comp) {
-            return Err(invalid(path, format!("point array {name}: {comp} components")));
+            return Err(invalid(
+                path,
+                format!("point array {name}: {comp} components"),
+            ));
         }
         if values.len() != nx * ny * nz * comp {
             return Err(invalid(
@@ -1076,12 +1152,19 @@ pub fn write_image_data(
     let (stored, layered): (ImageGrid, Vec<Vec<f64>>) = if nz == 1 {
         let mut g = *grid;
         g.extent[5] = g.extent[4] + 1;
-        (g, point_arrays.iter().map(|a| [a.2, a.2].concat()).collect())
+        (
+            g,
+            point_arrays.iter().map(|a| [a.2, a.2].concat()).collect(),
+        )
     } else {
         (*grid, Vec::new())
     };
     let arrays: Vec<(&str, usize, &[f64])> = if nz == 1 {
-        point_arrays.iter().zip(&layered).map(|(a, v)| (a.0, a.1, v.as_slice())).collect()
+        point_arrays
+            .iter()
+            .zip(&layered)
+            .map(|(a, v)| (a.0, a.1, v.as_slice()))
+            .collect()
     } else {
         point_arrays.to_vec()
     };
@@ -1106,14 +1189,35 @@ fn write_image_contents(
     provenance.write(file, p)?;
     let root = create_root(file, VtkType::ImageData, p)?;
     let attr = |name: &str, r: hdf5::Result<hdf5::Attribute>| {
-        r.map(|_| ()).ctx(p, || format!("write /VTKHDF {name} attribute"))
+        r.map(|_| ())
+            .ctx(p, || format!("write /VTKHDF {name} attribute"))
     };
-    attr("WholeExtent", root.new_attr_builder().with_data(&grid.extent).create("WholeExtent"))?;
-    attr("Origin", root.new_attr_builder().with_data(&grid.origin).create("Origin"))?;
-    attr("Spacing", root.new_attr_builder().with_data(&grid.spacing).create("Spacing"))?;
+    attr(
+        "WholeExtent",
+        root.new_attr_builder()
+            .with_data(&grid.extent)
+            .create("WholeExtent"),
+    )?;
+    attr(
+        "Origin",
+        root.new_attr_builder()
+            .with_data(&grid.origin)
+            .create("Origin"),
+    )?;
+    attr(
+        "Spacing",
+        root.new_attr_builder()
+            .with_data(&grid.spacing)
+            .create("Spacing"),
+    )?;
     // ParaView 5.11 requires Direction.
     let direction = [1.0f64, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-    attr("Direction", root.new_attr_builder().with_data(&direction).create("Direction"))?;
+    attr(
+        "Direction",
+        root.new_attr_builder()
+            .with_data(&direction)
+            .create("Direction"),
+    )?;
     let pd = root.group("PointData").ctx(p, || "open PointData".into())?;
     let [nx, ny, nz] = grid.dims();
     for &(name, comp, values) in point_arrays {
@@ -1209,17 +1313,28 @@ fn open_root(path: &Path, expected: &str) -> Result<(File, Group, [i64; 2]), Vtk
         .map_err(|_| format_err(path, "/VTKHDF has no integer Version attribute"))?;
     let version = match v.as_slice() {
         [a, b] => [*a, *b],
-        _ => return Err(format_err(path, format!("/VTKHDF Version must be 2 integers, got {v:?}"))),
+        _ => {
+            return Err(format_err(
+                path,
+                format!("/VTKHDF Version must be 2 integers, got {v:?}"),
+            ));
+        }
     };
     if version[0] != 1 {
         return Err(format_err(
             path,
-            format!("VTKHDF Version {}.{} not supported (1.x expected)", version[0], version[1]),
+            format!(
+                "VTKHDF Version {}.{} not supported (1.x expected)",
+                version[0], version[1]
+            ),
         ));
     }
     let ty = read_type_attr(&root, path)?;
     if ty != expected {
-        return Err(format_err(path, format!("/VTKHDF Type is {ty:?}, expected {expected:?}")));
+        return Err(format_err(
+            path,
+            format!("/VTKHDF Type is {ty:?}, expected {expected:?}"),
+        ));
     }
     Ok((file, root, version))
 }
@@ -1243,14 +1358,20 @@ fn read_string_attr(attr: &hdf5::Attribute) -> Option<String> {
             }
         }
         TD::VarLenAscii => attr.read_scalar::<VarLenAscii>().ok()?.as_str().to_owned(),
-        TD::VarLenUnicode => attr.read_scalar::<VarLenUnicode>().ok()?.as_str().to_owned(),
+        TD::VarLenUnicode => attr
+            .read_scalar::<VarLenUnicode>()
+            .ok()?
+            .as_str()
+            .to_owned(),
         _ => return None,
     };
     Some(s.trim_end_matches(['\0', ' ']).to_owned())
 }
 
 fn read_type_attr(root: &Group, path: &Path) -> Result<String, VtkHdfError> {
-    let a = root.attr("Type").map_err(|_| format_err(path, "/VTKHDF has no Type attribute"))?;
+    let a = root
+        .attr("Type")
+        .map_err(|_| format_err(path, "/VTKHDF has no Type attribute"))?;
     read_string_attr(&a).ok_or_else(|| format_err(path, "/VTKHDF Type attribute is not a string"))
 }
 
@@ -1263,7 +1384,10 @@ fn read_provenance(file: &File) -> (BTreeMap<String, String>, Option<u8>) {
             out.insert(name, s);
         }
     }
-    let complete = file.attr("complete").and_then(|a| a.read_scalar::<u8>()).ok();
+    let complete = file
+        .attr("complete")
+        .and_then(|a| a.read_scalar::<u8>())
+        .ok();
     (out, complete)
 }
 
@@ -1282,7 +1406,8 @@ fn read_dataset<T: H5Type>(g: &Group, name: &str, path: &Path) -> Result<Vec<T>,
     let ds = g
         .dataset(name)
         .map_err(|_| format_err(path, format!("missing dataset {}/{name}", g.name())))?;
-    ds.read_raw::<T>().ctx(path, || format!("read {}/{name}", g.name()))
+    ds.read_raw::<T>()
+        .ctx(path, || format!("read {}/{name}", g.name()))
 }
 
 /// Read every dataset of a data group; `rank0` is the number of leading dimensions that index
@@ -1303,12 +1428,22 @@ fn read_arrays(
             _ => {
                 return Err(format_err(
                     path,
-                    format!("{full}: shape {shape:?} (expected {rank0} or {} dimensions)", rank0 + 1),
+                    format!(
+                        "{full}: shape {shape:?} (expected {rank0} or {} dimensions)",
+                        rank0 + 1
+                    ),
                 ));
             }
         };
         let values = ds.read_raw::<f64>().ctx(path, || format!("read {full}"))?;
-        out.insert(name, ReadArray { components, values, scalar: scalar_of(&ds) });
+        out.insert(
+            name,
+            ReadArray {
+                components,
+                values,
+                scalar: scalar_of(&ds),
+            },
+        );
     }
     Ok(out)
 }
@@ -1319,13 +1454,23 @@ pub fn read_unstructured_grid(path: &Path) -> Result<GridContents, VtkHdfError> 
     let one = |name: &str| -> Result<i64, VtkHdfError> {
         match read_dataset::<i64>(&root, name, path)?.as_slice() {
             [n] => Ok(*n),
-            v => Err(format_err(path, format!("{name}: {} partitions (1 supported)", v.len()))),
+            v => Err(format_err(
+                path,
+                format!("{name}: {} partitions (1 supported)", v.len()),
+            )),
         }
     };
-    let (np, nc, nci) = (one("NumberOfPoints")?, one("NumberOfCells")?, one("NumberOfConnectivityIds")?);
+    let (np, nc, nci) = (
+        one("NumberOfPoints")?,
+        one("NumberOfCells")?,
+        one("NumberOfConnectivityIds")?,
+    );
     let flat = read_dataset::<f64>(&root, "Points", path)?;
     if flat.len() % 3 != 0 || flat.len() / 3 != np as usize {
-        return Err(format_err(path, format!("Points has {} values for {np} points", flat.len())));
+        return Err(format_err(
+            path,
+            format!("Points has {} values for {np} points", flat.len()),
+        ));
     }
     let points = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     let types = read_dataset::<u8>(&root, "Types", path)?;
@@ -1334,16 +1479,26 @@ pub fn read_unstructured_grid(path: &Path) -> Result<GridContents, VtkHdfError> 
     if types.len() != nc as usize || offsets.len() != nc as usize + 1 {
         return Err(format_err(
             path,
-            format!("{} types, {} offsets for {nc} cells", types.len(), offsets.len()),
+            format!(
+                "{} types, {} offsets for {nc} cells",
+                types.len(),
+                offsets.len()
+            ),
         ));
     }
     if connectivity.len() != nci as usize {
         return Err(format_err(
             path,
-            format!("{} connectivity ids, NumberOfConnectivityIds = {nci}", connectivity.len()),
+            format!(
+                "{} connectivity ids, NumberOfConnectivityIds = {nci}",
+                connectivity.len()
+            ),
         ));
     }
-    let group = |name: &str| root.group(name).map_err(|_| format_err(path, format!("no {name} group")));
+    let group = |name: &str| {
+        root.group(name)
+            .map_err(|_| format_err(path, format!("no {name} group")))
+    };
     let point_data = read_arrays(&group("PointData")?, 1, path)?;
     let cell_data = read_arrays(&group("CellData")?, 1, path)?;
     group("FieldData")?;
@@ -1402,10 +1557,16 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         .and_then(|a| a.read_raw::<i64>())
         .map_err(|_| format_err(path, "/VTKHDF has no integer WholeExtent attribute"))?;
     let extent: [i64; 6] = ext.as_slice().try_into().map_err(|_| {
-        format_err(path, format!("WholeExtent has {} values, 6 expected", ext.len()))
+        format_err(
+            path,
+            format!("WholeExtent has {} values, 6 expected", ext.len()),
+        )
     })?;
     if (0..3).any(|a| extent[2 * a + 1] < extent[2 * a]) {
-        return Err(format_err(path, format!("WholeExtent {extent:?} is inverted")));
+        return Err(format_err(
+            path,
+            format!("WholeExtent {extent:?} is inverted"),
+        ));
     }
     let o = attr_f64("Origin", 3)?;
     let s = attr_f64("Spacing", 3)?;
@@ -1415,9 +1576,15 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
     } else {
         [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     };
-    let mut grid = ImageGrid { origin: [o[0], o[1], o[2]], spacing: [s[0], s[1], s[2]], extent };
+    let mut grid = ImageGrid {
+        origin: [o[0], o[1], o[2]],
+        spacing: [s[0], s[1], s[2]],
+        extent,
+    };
     let [nx, ny, nz] = grid.dims();
-    let pd = root.group("PointData").map_err(|_| format_err(path, "no PointData group"))?;
+    let pd = root
+        .group("PointData")
+        .map_err(|_| format_err(path, "no PointData group"))?;
     let mut point_data = BTreeMap::new();
     for ds in pd.datasets().ctx(path, || "list PointData".into())? {
         let full = ds.name();
@@ -1426,11 +1593,20 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         let components = image_components(&shape, [nz, ny, nx]).ok_or_else(|| {
             format_err(
                 path,
-                format!("{full}: shape {shape:?}, WholeExtent {extent:?} needs ({nz}, {ny}, {nx}[, k])"),
+                format!(
+                    "{full}: shape {shape:?}, WholeExtent {extent:?} needs ({nz}, {ny}, {nx}[, k])"
+                ),
             )
         })?;
         let values = ds.read_raw::<f64>().ctx(path, || format!("read {full}"))?;
-        point_data.insert(name, ReadArray { components, values, scalar: scalar_of(&ds) });
+        point_data.insert(
+            name,
+            ReadArray {
+                components,
+                values,
+                scalar: scalar_of(&ds),
+            },
+        );
     }
     let two_equal_layers = nz == 2
         && point_data.values().all(|a| {
@@ -1444,5 +1620,11 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         }
     }
     let (provenance, _) = read_provenance(&file);
-    Ok(ImageContents { version, grid, direction, point_data, provenance })
+    Ok(ImageContents {
+        version,
+        grid,
+        direction,
+        point_data,
+        provenance,
+    })
 }
