@@ -376,6 +376,10 @@ fn dropped_writer_leaves_a_valid_file_with_the_cells_so_far() {
         b.clear();
         push_poly(&mut b, 1, SIZES[1]);
         w.append_cells(&b).unwrap();
+        // buffered: nothing written yet; flush writes it out
+        assert_eq!((w.n_cells(), w.n_cells_written()), (2, 0));
+        w.flush().unwrap();
+        assert_eq!(w.n_cells_written(), 2);
         // a bad batch (missing cell values) is refused and changes nothing
         b.clear();
         b.push_poly_line(&[Point2::new(0.0, 0.0)]);
@@ -384,15 +388,20 @@ fn dropped_writer_leaves_a_valid_file_with_the_cells_so_far() {
         let e = w.append_cells(&b).unwrap_err();
         assert!(e.to_string().contains("particle_id"), "{e}");
         assert!(!path.exists());
+        // one more cell, left in the buffer
+        b.clear();
+        push_poly(&mut b, 2, SIZES[2]);
+        w.append_cells(&b).unwrap();
+        assert_eq!((w.n_cells(), w.n_cells_written()), (3, 2));
         // dropped here, as by an error or Ctrl-C unwinding through the caller
     }
     assert!(!dir.path().join("partial.hdf.tmp").exists());
     let g = read_unstructured_grid(&path).unwrap();
-    check_poly_contents(&g, 2);
+    check_poly_contents(&g, 3);
     assert_eq!(g.complete, Some(0));
     if python_ready() {
         let out = validate(&path, false);
-        assert!(out.contains("points=7 cells=2"), "{out}");
+        assert!(out.contains("points=8 cells=3"), "{out}");
     }
 }
 
@@ -405,6 +414,7 @@ fn temp_file_of_a_killed_writer_is_valid_and_the_final_name_never_half_written()
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("killed.hdf");
     let mut w = UnstructuredGridWriter::create(&path, poly_layout(), &prov()).unwrap();
+    w.set_buffer_points(1); // write out at every append
     let tmp = w.temp_path().to_path_buf();
     // valid right after creation
     let out = validate(&tmp, true);
@@ -708,5 +718,61 @@ fn carrier_field_accepts_the_planar_layouts_other_tools_write() {
         assert_eq!(f.dims(), (4, 3), "{name}");
         assert!((f.sample(&p).velocity - u(p)).norm() < 1e-12, "{name}");
         assert!((f.vorticity(&p) - (3.0 - 2.0)).abs() < 1e-12, "{name}");
+    }
+}
+
+#[test]
+fn many_buffered_write_outs_across_chunks_round_trip_exactly() {
+    let _guard = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("many.hdf");
+    let layout = GridLayout::new()
+        .point("v", ScalarType::F64, 3)
+        .cell("id", ScalarType::I64, 1);
+    let mut w = UnstructuredGridWriter::create(&path, layout, &prov()).unwrap();
+    w.set_buffer_points(1000);
+    let size = |c: usize| 1 + (c * 7) % 9;
+    let point = |c: usize, k: usize| Point2::new(c as f64 * 1e-3, k as f64 * 0.5 - 1.0);
+    let n_cells = 4000;
+    let mut b = w.new_batch();
+    for c in 0..n_cells {
+        b.clear();
+        let pts: Vec<Point2> = (0..size(c)).map(|k| point(c, k)).collect();
+        b.push_poly_line(&pts);
+        for p in &pts {
+            b.point_data[0].extend_f64(&[p.x + p.y, p.x * p.y, 0.0]);
+        }
+        b.cell_data[0].push_i64(c as i64 * 3);
+        w.append_cells(&b).unwrap();
+    }
+    let n_points: usize = (0..n_cells).map(size).sum();
+    assert!(n_points > 2 * 8192, "spans several chunks: {n_points}");
+    assert!(w.n_cells_written() < n_cells && w.n_cells_written() > 0);
+    w.finish().unwrap();
+    let g = read_unstructured_grid(&path).unwrap();
+    assert_eq!(g.points.len(), n_points);
+    assert_eq!(g.offsets.len(), n_cells + 1);
+    let mut k0 = 0usize;
+    for c in 0..n_cells {
+        assert_eq!(g.offsets[c], k0 as i64);
+        for k in 0..size(c) {
+            let p = point(c, k);
+            assert_eq!(g.points[k0 + k], [p.x, p.y, 0.0]);
+            assert_eq!(
+                &g.point_data["v"].values[3 * (k0 + k)..3 * (k0 + k) + 3],
+                &[p.x + p.y, p.x * p.y, 0.0]
+            );
+        }
+        k0 += size(c);
+        assert_eq!(g.cell_data["id"].values[c], c as f64 * 3.0);
+    }
+    assert_eq!(g.offsets[n_cells], n_points as i64);
+    assert_eq!(g.connectivity, (0..n_points as i64).collect::<Vec<_>>());
+    if python_ready() {
+        let out = validate(&path, false);
+        assert!(
+            out.contains(&format!("points={n_points} cells={n_cells}")),
+            "{out}"
+        );
     }
 }

@@ -18,20 +18,24 @@
 //! # Crash safety (temp file + rename)
 //! A writer works on `<final>.tmp` beside the final path, e.g. `out.hdf.tmp`, and the final name
 //! appears only through a rename of a closed, consistent file, so **the final name never holds a
-//! half-written file**. After [`UnstructuredGridWriter::create`] and after every successful
-//! [`UnstructuredGridWriter::append_cells`] the counts are updated and the file is flushed, so even
-//! the temp file left by a killed process is a valid VTKHDF file holding every batch appended so
-//! far. A failed append is rolled back (datasets shrunk to the last committed counts).
+//! half-written file**.
+//!
+//! Appended cells are buffered (up to [`DEFAULT_BUFFER_POINTS`] points, see
+//! [`UnstructuredGridWriter::set_buffer_points`]) and then written out: datasets grown, counts
+//! updated last, file flushed. After [`UnstructuredGridWriter::create`] and after every write-out
+//! the temp file on disk is a valid VTKHDF file holding every cell written so far — even the
+//! temp file left by a killed process (which loses only the buffer). A failed write-out is
+//! rolled back (datasets shrunk to the last committed counts).
 //!
 //! Ending a writer:
-//! - [`UnstructuredGridWriter::finish`]: marks the file complete (`complete = 1` root
-//!   attribute), closes it and renames it to the final name;
+//! - [`UnstructuredGridWriter::finish`]: writes out the buffer, marks the file complete
+//!   (`complete = 1` root attribute), closes it and renames it to the final name;
 //! - [`UnstructuredGridWriter::finish_partial`] — also what `Drop` does when neither was called
-//!   (an error or Ctrl-C unwinding through the caller): closes and renames the file as it is,
-//!   with `complete = 0`. The spec asks that "on Ctrl-C or an error the file that remains is a
-//!   valid file with the particles finished so far": that file is a valid VTKHDF file under the
-//!   final name, holding the batches appended so far, and the `complete` attribute tells h5py
-//!   users that the run did not finish.
+//!   (an error or Ctrl-C unwinding through the caller): writes out the buffer, closes and
+//!   renames the file with `complete = 0`. The spec asks that "on Ctrl-C or an error the file
+//!   that remains is a valid file with the particles finished so far": that file is a valid
+//!   VTKHDF file under the final name holding every cell appended, and the `complete`
+//!   attribute tells h5py users that the run did not finish.
 //!
 //! # Provenance
 //! What produced a file ([`Provenance`]: program version, scene file text, command line, date) is
@@ -443,6 +447,20 @@ impl ArrayData {
         }
     }
 
+    /// Append the values of `other` (converted if its type differs).
+    pub fn extend_from(&mut self, other: &ArrayData) {
+        match (self, other) {
+            (Self::F64(a), Self::F64(b)) => a.extend_from_slice(b),
+            (Self::I64(a), Self::I64(b)) => a.extend_from_slice(b),
+            (Self::I32(a), Self::I32(b)) => a.extend_from_slice(b),
+            (Self::U8(a), Self::U8(b)) => a.extend_from_slice(b),
+            (a, Self::F64(b)) => a.extend_f64(b),
+            (a, Self::I64(b)) => b.iter().for_each(|&x| a.push_i64(x)),
+            (a, Self::I32(b)) => b.iter().for_each(|&x| a.push_i64(x.into())),
+            (a, Self::U8(b)) => b.iter().for_each(|&x| a.push_i64(x.into())),
+        }
+    }
+
     /// Append one value given as f64 (see [`ArrayData::extend_f64`]).
     pub fn push_f64(&mut self, value: f64) {
         self.extend_f64(&[value]);
@@ -549,6 +567,20 @@ impl CellBatch {
     /// Whether the batch holds no cell.
     pub fn is_empty(&self) -> bool {
         self.cell_types.is_empty()
+    }
+
+    /// Append the cells and values of `other` (same layout; columns of another type are
+    /// converted as by [`ArrayData::extend_f64`]).
+    pub fn extend_from(&mut self, other: &CellBatch) {
+        self.points.extend_from_slice(&other.points);
+        self.cell_sizes.extend_from_slice(&other.cell_sizes);
+        self.cell_types.extend_from_slice(&other.cell_types);
+        for (a, b) in self.point_data.iter_mut().zip(&other.point_data) {
+            a.extend_from(b);
+        }
+        for (a, b) in self.cell_data.iter_mut().zip(&other.cell_data) {
+            a.extend_from(b);
+        }
     }
 
     /// Remove every cell and value, keeping the columns' types and allocations.
@@ -770,9 +802,17 @@ pub struct UnstructuredGridWriter {
     // `Option`s so that finish/Drop can close the datasets before the file before the rename.
     ds: Option<UgDatasets>,
     file: Option<File>,
+    /// Points and cells written to the file (and flushed).
     n_points: usize,
     n_cells: usize,
+    /// Cells appended but not yet written.
+    pending: CellBatch,
+    /// Write out when `pending` holds this many points (or cells).
+    buffer_points: usize,
 }
+
+/// Default [`UnstructuredGridWriter::set_buffer_points`]: 65 536 points (a few MB of values).
+pub const DEFAULT_BUFFER_POINTS: usize = 1 << 16;
 
 impl UnstructuredGridWriter {
     /// Create `<path>.tmp` with the VTKHDF structure, zero cells, the declared (empty) arrays and
@@ -797,13 +837,15 @@ impl UnstructuredGridWriter {
         let w = Self {
             final_path: path.to_path_buf(),
             tmp_path: tmp,
+            pending: CellBatch::new(&layout),
             layout,
             ds: Some(ds),
             file: Some(file),
             n_points: 0,
             n_cells: 0,
+            buffer_points: DEFAULT_BUFFER_POINTS,
         };
-        w.flush()?;
+        w.flush_file()?;
         Ok(w)
     }
 
@@ -869,14 +911,27 @@ impl UnstructuredGridWriter {
         CellBatch::new(&self.layout)
     }
 
-    /// Cells written so far.
+    /// Cells appended so far (written or buffered).
     pub fn n_cells(&self) -> usize {
+        self.n_cells + self.pending.n_cells()
+    }
+
+    /// Points appended so far (written or buffered).
+    pub fn n_points(&self) -> usize {
+        self.n_points + self.pending.n_points()
+    }
+
+    /// Cells written to the file and flushed (what a reader of the temp file sees).
+    pub fn n_cells_written(&self) -> usize {
         self.n_cells
     }
 
-    /// Points written so far.
-    pub fn n_points(&self) -> usize {
-        self.n_points
+    /// Buffer appended cells until they hold `n` points (or `n` cells), then write them out
+    /// and flush (at least 1; 1 writes out at every append). Each write-out recompresses the
+    /// partly filled last chunk of every dataset and flushes the file — a few ms — so
+    /// writing one particle at a time unbuffered is slow.
+    pub fn set_buffer_points(&mut self, n: usize) {
+        self.buffer_points = n.max(1);
     }
 
     /// The temporary file being written (`<final>.tmp`).
@@ -889,30 +944,50 @@ impl UnstructuredGridWriter {
         &self.final_path
     }
 
-    fn flush(&self) -> Result<(), VtkHdfError> {
+    fn flush_file(&self) -> Result<(), VtkHdfError> {
         match &self.file {
             Some(f) => f.flush().ctx(&self.tmp_path, || "flush".into()),
             None => Ok(()),
         }
     }
 
-    /// Append the cells of `batch` (checked against the layout first), update the counts and
-    /// flush: afterwards the temp file is a valid VTKHDF file holding every cell so far. On an
-    /// HDF5 error the datasets are shrunk back to the previous counts (best effort) and the
-    /// error is returned.
+    /// Append the cells of `batch` (checked against the layout first; a batch that does not
+    /// fit is refused whole). The cells are buffered and written out — datasets grown, counts
+    /// updated, file flushed — when the buffer holds [`Self::set_buffer_points`] points, at
+    /// [`Self::flush`], and at the end. After each write-out the temp file is a valid VTKHDF
+    /// file holding every cell written so far.
     pub fn append_cells(&mut self, batch: &CellBatch) -> Result<(), VtkHdfError> {
         batch
             .check(&self.layout)
             .map_err(|e| invalid(&self.tmp_path, e))?;
-        if batch.is_empty() {
+        if self.file.is_none() {
+            return Err(invalid(&self.tmp_path, "writer already finished"));
+        }
+        self.pending.extend_from(batch);
+        if self.pending.n_points() >= self.buffer_points
+            || self.pending.n_cells() >= self.buffer_points
+        {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Write out the buffered cells, update the counts and flush the file: afterwards the temp
+    /// file is a valid VTKHDF file holding every cell appended. On an HDF5 error the datasets
+    /// are shrunk back to the previous counts (best effort), the buffered cells are dropped and
+    /// the error is returned.
+    pub fn flush(&mut self) -> Result<(), VtkHdfError> {
+        if self.pending.is_empty() {
             return Ok(());
         }
-        let res = self.write_batch(batch);
-        match res {
+        let res = self.write_batch(&self.pending);
+        let (np, nc) = (self.pending.n_points(), self.pending.n_cells());
+        self.pending.clear();
+        match res.and_then(|()| self.flush_file()) {
             Ok(()) => {
-                self.n_points += batch.n_points();
-                self.n_cells += batch.n_cells();
-                self.flush()
+                self.n_points += np;
+                self.n_cells += nc;
+                Ok(())
             }
             Err(e) => {
                 self.rollback();
@@ -988,19 +1063,30 @@ impl UnstructuredGridWriter {
         let _ = ds.number_of_points.write(&[np as i64]);
         let _ = ds.number_of_connectivity_ids.write(&[np as i64]);
         let _ = ds.number_of_cells.write(&[nc as i64]);
-        let _ = self.flush();
+        let _ = self.flush_file();
     }
 
-    /// Mark the file complete (`complete = 1`), close it and rename it to the final name.
-    /// Returns the final path.
+    /// Write out the buffered cells, mark the file complete (`complete = 1`), close it and
+    /// rename it to the final name. Returns the final path. If the write-out fails, the file is
+    /// still closed and renamed, as a partial file (`complete = 0`) holding the cells written
+    /// before, and the write-out error is returned.
     pub fn finish(mut self) -> Result<PathBuf, VtkHdfError> {
-        self.close_and_rename(true)
+        match self.flush() {
+            Ok(()) => self.close_and_rename(true),
+            Err(e) => {
+                let _ = self.close_and_rename(false);
+                Err(e)
+            }
+        }
     }
 
-    /// Close the file as it is (`complete = 0`: a valid file with the cells appended so far) and
-    /// rename it to the final name. This is also what dropping an unfinished writer does.
+    /// Write out the buffered cells, then close the file with `complete = 0` (a valid file
+    /// with every cell appended) and rename it to the final name. This is also what dropping
+    /// an unfinished writer does.
     pub fn finish_partial(mut self) -> Result<PathBuf, VtkHdfError> {
-        self.close_and_rename(false)
+        let flushed = self.flush();
+        let renamed = self.close_and_rename(false);
+        flushed.and(renamed)
     }
 
     fn close_and_rename(&mut self, complete: bool) -> Result<PathBuf, VtkHdfError> {
@@ -1023,10 +1109,11 @@ impl Drop for UnstructuredGridWriter {
     /// An unfinished writer is closed and renamed as by [`UnstructuredGridWriter::finish_partial`];
     /// errors are reported on stderr (a destructor cannot return them).
     fn drop(&mut self) {
-        if self.file.is_some()
-            && let Err(e) = self.close_and_rename(false)
-        {
-            eprintln!("ricochet: could not close the unfinished file: {e}");
+        if self.file.is_some() {
+            let flushed = self.flush();
+            if let Err(e) = flushed.and(self.close_and_rename(false)) {
+                eprintln!("ricochet: could not close the unfinished file: {e}");
+            }
         }
     }
 }
