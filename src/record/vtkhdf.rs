@@ -18,20 +18,24 @@
 //! # Crash safety (temp file + rename)
 //! A writer works on `<final>.tmp` beside the final path, e.g. `out.hdf.tmp`, and the final name
 //! appears only through a rename of a closed, consistent file, so **the final name never holds a
-//! half-written file**. After [`UnstructuredGridWriter::create`] and after every successful
-//! [`UnstructuredGridWriter::append_cells`] the counts are updated and the file is flushed, so even
-//! the temp file left by a killed process is a valid VTKHDF file holding every batch appended so
-//! far. A failed append is rolled back (datasets shrunk to the last committed counts).
+//! half-written file**.
+//!
+//! Appended cells are buffered (up to [`DEFAULT_BUFFER_POINTS`] points, see
+//! [`UnstructuredGridWriter::set_buffer_points`]) and then written out: datasets grown, counts
+//! updated last, file flushed. After [`UnstructuredGridWriter::create`] and after every write-out
+//! the temp file on disk is a valid VTKHDF file holding every cell written so far — even the
+//! temp file left by a killed process (which loses only the buffer). A failed write-out is
+//! rolled back (datasets shrunk to the last committed counts).
 //!
 //! Ending a writer:
-//! - [`UnstructuredGridWriter::finish`]: marks the file complete (`complete = 1` root
-//!   attribute), closes it and renames it to the final name;
+//! - [`UnstructuredGridWriter::finish`]: writes out the buffer, marks the file complete
+//!   (`complete = 1` root attribute), closes it and renames it to the final name;
 //! - [`UnstructuredGridWriter::finish_partial`] — also what `Drop` does when neither was called
-//!   (an error or Ctrl-C unwinding through the caller): closes and renames the file as it is,
-//!   with `complete = 0`. The spec asks that "on Ctrl-C or an error the file that remains is a
-//!   valid file with the particles finished so far": that file is a valid VTKHDF file under the
-//!   final name, holding the batches appended so far, and the `complete` attribute tells h5py
-//!   users that the run did not finish.
+//!   (an error or Ctrl-C unwinding through the caller): writes out the buffer, closes and
+//!   renames the file with `complete = 0`. The spec asks that "on Ctrl-C or an error the file
+//!   that remains is a valid file with the particles finished so far": that file is a valid
+//!   VTKHDF file under the final name holding every cell appended, and the `complete`
+//!   attribute tells h5py users that the run did not finish.
 //!
 //! # Provenance
 //! What produced a file ([`Provenance`]: program version, scene file text, command line, date) is
@@ -112,16 +116,26 @@ trait Ctx<T> {
 
 impl<T> Ctx<T> for hdf5::Result<T> {
     fn ctx(self, path: &Path, what: impl FnOnce() -> String) -> Result<T, VtkHdfError> {
-        self.map_err(|source| VtkHdfError::Hdf5 { path: path.to_path_buf(), what: what(), source })
+        self.map_err(|source| VtkHdfError::Hdf5 {
+            path: path.to_path_buf(),
+            what: what(),
+            source,
+        })
     }
 }
 
 fn invalid(path: &Path, what: impl Into<String>) -> VtkHdfError {
-    VtkHdfError::Invalid { path: path.to_path_buf(), what: what.into() }
+    VtkHdfError::Invalid {
+        path: path.to_path_buf(),
+        what: what.into(),
+    }
 }
 
 fn format_err(path: &Path, what: impl Into<String>) -> VtkHdfError {
-    VtkHdfError::Format { path: path.to_path_buf(), what: what.into() }
+    VtkHdfError::Format {
+        path: path.to_path_buf(),
+        what: what.into(),
+    }
 }
 
 // ------------------------------------------------------------------------------ provenance --
@@ -178,9 +192,12 @@ impl Provenance {
 /// strings cannot hold them).
 fn write_str_attr(loc: &Group, name: &str, value: &str, path: &Path) -> Result<(), VtkHdfError> {
     let clean: String = value.chars().filter(|&c| c != '\0').collect();
-    let v: VarLenUnicode = clean
-        .parse()
-        .map_err(|e| invalid(path, format!("attribute {name}: not storable as a string: {e}")))?;
+    let v: VarLenUnicode = clean.parse().map_err(|e| {
+        invalid(
+            path,
+            format!("attribute {name}: not storable as a string: {e}"),
+        )
+    })?;
     loc.new_attr::<VarLenUnicode>()
         .shape(())
         .create(name)
@@ -205,7 +222,9 @@ fn write_type_attr<const N: usize>(g: &Group, ty: &str, path: &Path) -> Result<(
 /// Create `/VTKHDF` with `Version = [1, 0]`, `Type`, and empty `PointData`, `CellData`,
 /// `FieldData` groups.
 fn create_root(file: &File, ty: VtkType, path: &Path) -> Result<Group, VtkHdfError> {
-    let root = file.create_group("VTKHDF").ctx(path, || "create group /VTKHDF".into())?;
+    let root = file
+        .create_group("VTKHDF")
+        .ctx(path, || "create group /VTKHDF".into())?;
     root.new_attr_builder()
         .with_data(&[1i64, 0])
         .create("Version")
@@ -215,7 +234,8 @@ fn create_root(file: &File, ty: VtkType, path: &Path) -> Result<Group, VtkHdfErr
         VtkType::ImageData => write_type_attr::<9>(&root, "ImageData", path)?,
     }
     for g in ["PointData", "CellData", "FieldData"] {
-        root.create_group(g).ctx(path, || format!("create group /VTKHDF/{g}"))?;
+        root.create_group(g)
+            .ctx(path, || format!("create group /VTKHDF/{g}"))?;
     }
     Ok(root)
 }
@@ -228,7 +248,10 @@ enum VtkType {
 
 /// `<final>.tmp` beside the final path.
 pub fn temp_path(final_path: &Path) -> PathBuf {
-    let mut name = final_path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = final_path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".tmp");
     final_path.with_file_name(name)
 }
@@ -294,14 +317,22 @@ impl GridLayout {
     /// Add a point array.
     #[must_use]
     pub fn point(mut self, name: &str, scalar: ScalarType, components: usize) -> Self {
-        self.point_arrays.push(ArraySpec { name: name.into(), scalar, components });
+        self.point_arrays.push(ArraySpec {
+            name: name.into(),
+            scalar,
+            components,
+        });
         self
     }
 
     /// Add a cell array.
     #[must_use]
     pub fn cell(mut self, name: &str, scalar: ScalarType, components: usize) -> Self {
-        self.cell_arrays.push(ArraySpec { name: name.into(), scalar, components });
+        self.cell_arrays.push(ArraySpec {
+            name: name.into(),
+            scalar,
+            components,
+        });
         self
     }
 
@@ -338,7 +369,9 @@ fn check_array_name(name: &str) -> Result<(), String> {
     if name.is_empty() {
         Err("empty array name".into())
     } else if name.contains('/') || name.contains('.') {
-        Err(format!("array name {name:?} contains '/' or '.' (not allowed by VTKHDF)"))
+        Err(format!(
+            "array name {name:?} contains '/' or '.' (not allowed by VTKHDF)"
+        ))
     } else {
         Ok(())
     }
@@ -414,6 +447,20 @@ impl ArrayData {
         }
     }
 
+    /// Append the values of `other` (converted if its type differs).
+    pub fn extend_from(&mut self, other: &ArrayData) {
+        match (self, other) {
+            (Self::F64(a), Self::F64(b)) => a.extend_from_slice(b),
+            (Self::I64(a), Self::I64(b)) => a.extend_from_slice(b),
+            (Self::I32(a), Self::I32(b)) => a.extend_from_slice(b),
+            (Self::U8(a), Self::U8(b)) => a.extend_from_slice(b),
+            (a, Self::F64(b)) => a.extend_f64(b),
+            (a, Self::I64(b)) => b.iter().for_each(|&x| a.push_i64(x)),
+            (a, Self::I32(b)) => b.iter().for_each(|&x| a.push_i64(x.into())),
+            (a, Self::U8(b)) => b.iter().for_each(|&x| a.push_i64(x.into())),
+        }
+    }
+
     /// Append one value given as f64 (see [`ArrayData::extend_f64`]).
     pub fn push_f64(&mut self, value: f64) {
         self.extend_f64(&[value]);
@@ -477,8 +524,16 @@ impl CellBatch {
             points: Vec::new(),
             cell_sizes: Vec::new(),
             cell_types: Vec::new(),
-            point_data: layout.point_arrays.iter().map(|a| ArrayData::empty(a.scalar)).collect(),
-            cell_data: layout.cell_arrays.iter().map(|a| ArrayData::empty(a.scalar)).collect(),
+            point_data: layout
+                .point_arrays
+                .iter()
+                .map(|a| ArrayData::empty(a.scalar))
+                .collect(),
+            cell_data: layout
+                .cell_arrays
+                .iter()
+                .map(|a| ArrayData::empty(a.scalar))
+                .collect(),
         }
     }
 
@@ -514,6 +569,20 @@ impl CellBatch {
         self.cell_types.is_empty()
     }
 
+    /// Append the cells and values of `other` (same layout; columns of another type are
+    /// converted as by [`ArrayData::extend_f64`]).
+    pub fn extend_from(&mut self, other: &CellBatch) {
+        self.points.extend_from_slice(&other.points);
+        self.cell_sizes.extend_from_slice(&other.cell_sizes);
+        self.cell_types.extend_from_slice(&other.cell_types);
+        for (a, b) in self.point_data.iter_mut().zip(&other.point_data) {
+            a.extend_from(b);
+        }
+        for (a, b) in self.cell_data.iter_mut().zip(&other.cell_data) {
+            a.extend_from(b);
+        }
+    }
+
     /// Remove every cell and value, keeping the columns' types and allocations.
     pub fn clear(&mut self) {
         self.points.clear();
@@ -541,7 +610,10 @@ impl CellBatch {
             .zip(&self.cell_sizes)
             .position(|(&t, &n)| t == CellType::Vertex && n != 1)
         {
-            return Err(format!("vertex cell {k} of the batch has {} points", self.cell_sizes[k]));
+            return Err(format!(
+                "vertex cell {k} of the batch has {} points",
+                self.cell_sizes[k]
+            ));
         }
         let total: usize = self.cell_sizes.iter().sum();
         if total != self.points.len() {
@@ -550,12 +622,29 @@ impl CellBatch {
                 self.points.len()
             ));
         }
-        if let Some(k) = self.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-            return Err(format!("point {k} of the batch is not finite: {:?}", self.points[k]));
+        if let Some(k) = self
+            .points
+            .iter()
+            .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+        {
+            return Err(format!(
+                "point {k} of the batch is not finite: {:?}",
+                self.points[k]
+            ));
         }
         let groups = [
-            ("point", &layout.point_arrays, &self.point_data, self.points.len()),
-            ("cell", &layout.cell_arrays, &self.cell_data, self.cell_types.len()),
+            (
+                "point",
+                &layout.point_arrays,
+                &self.point_data,
+                self.points.len(),
+            ),
+            (
+                "cell",
+                &layout.cell_arrays,
+                &self.cell_data,
+                self.cell_types.len(),
+            ),
         ];
         for (group, specs, cols, n) in groups {
             if specs.len() != cols.len() {
@@ -608,16 +697,14 @@ fn create_resizable<T: H5Type>(
     let res = if components == 1 {
         b.chunk(CHUNK_ROWS).shape(0..).create(name)
     } else {
-        b.chunk((CHUNK_ROWS, components)).shape((0.., components)).create(name)
+        b.chunk((CHUNK_ROWS, components))
+            .shape((0.., components))
+            .create(name)
     };
     res.ctx(path, || format!("create dataset {}/{name}", g.name()))
 }
 
-fn create_resizable_as(
-    g: &Group,
-    spec: &ArraySpec,
-    path: &Path,
-) -> Result<Dataset, VtkHdfError> {
+fn create_resizable_as(g: &Group, spec: &ArraySpec, path: &Path) -> Result<Dataset, VtkHdfError> {
     match spec.scalar {
         ScalarType::F64 => create_resizable::<f64>(g, &spec.name, spec.components, path),
         ScalarType::I64 => create_resizable::<i64>(g, &spec.name, spec.components, path),
@@ -715,9 +802,17 @@ pub struct UnstructuredGridWriter {
     // `Option`s so that finish/Drop can close the datasets before the file before the rename.
     ds: Option<UgDatasets>,
     file: Option<File>,
+    /// Points and cells written to the file (and flushed).
     n_points: usize,
     n_cells: usize,
+    /// Cells appended but not yet written.
+    pending: CellBatch,
+    /// Write out when `pending` holds this many points (or cells).
+    buffer_points: usize,
 }
+
+/// Default [`UnstructuredGridWriter::set_buffer_points`]: 65 536 points (a few MB of values).
+pub const DEFAULT_BUFFER_POINTS: usize = 1 << 16;
 
 impl UnstructuredGridWriter {
     /// Create `<path>.tmp` with the VTKHDF structure, zero cells, the declared (empty) arrays and
@@ -742,13 +837,15 @@ impl UnstructuredGridWriter {
         let w = Self {
             final_path: path.to_path_buf(),
             tmp_path: tmp,
+            pending: CellBatch::new(&layout),
             layout,
             ds: Some(ds),
             file: Some(file),
             n_points: 0,
             n_cells: 0,
+            buffer_points: DEFAULT_BUFFER_POINTS,
         };
-        w.flush()?;
+        w.flush_file()?;
         Ok(w)
     }
 
@@ -814,14 +911,27 @@ impl UnstructuredGridWriter {
         CellBatch::new(&self.layout)
     }
 
-    /// Cells written so far.
+    /// Cells appended so far (written or buffered).
     pub fn n_cells(&self) -> usize {
+        self.n_cells + self.pending.n_cells()
+    }
+
+    /// Points appended so far (written or buffered).
+    pub fn n_points(&self) -> usize {
+        self.n_points + self.pending.n_points()
+    }
+
+    /// Cells written to the file and flushed (what a reader of the temp file sees).
+    pub fn n_cells_written(&self) -> usize {
         self.n_cells
     }
 
-    /// Points written so far.
-    pub fn n_points(&self) -> usize {
-        self.n_points
+    /// Buffer appended cells until they hold `n` points (or `n` cells), then write them out
+    /// and flush (at least 1; 1 writes out at every append). Each write-out recompresses the
+    /// partly filled last chunk of every dataset and flushes the file — a few ms — so
+    /// writing one particle at a time unbuffered is slow.
+    pub fn set_buffer_points(&mut self, n: usize) {
+        self.buffer_points = n.max(1);
     }
 
     /// The temporary file being written (`<final>.tmp`).
@@ -834,28 +944,50 @@ impl UnstructuredGridWriter {
         &self.final_path
     }
 
-    fn flush(&self) -> Result<(), VtkHdfError> {
+    fn flush_file(&self) -> Result<(), VtkHdfError> {
         match &self.file {
             Some(f) => f.flush().ctx(&self.tmp_path, || "flush".into()),
             None => Ok(()),
         }
     }
 
-    /// Append the cells of `batch` (checked against the layout first), update the counts and
-    /// flush: afterwards the temp file is a valid VTKHDF file holding every cell so far. On an
-    /// HDF5 error the datasets are shrunk back to the previous counts (best effort) and the
-    /// error is returned.
+    /// Append the cells of `batch` (checked against the layout first; a batch that does not
+    /// fit is refused whole). The cells are buffered and written out — datasets grown, counts
+    /// updated, file flushed — when the buffer holds [`Self::set_buffer_points`] points, at
+    /// [`Self::flush`], and at the end. After each write-out the temp file is a valid VTKHDF
+    /// file holding every cell written so far.
     pub fn append_cells(&mut self, batch: &CellBatch) -> Result<(), VtkHdfError> {
-        batch.check(&self.layout).map_err(|e| invalid(&self.tmp_path, e))?;
-        if batch.is_empty() {
+        batch
+            .check(&self.layout)
+            .map_err(|e| invalid(&self.tmp_path, e))?;
+        if self.file.is_none() {
+            return Err(invalid(&self.tmp_path, "writer already finished"));
+        }
+        self.pending.extend_from(batch);
+        if self.pending.n_points() >= self.buffer_points
+            || self.pending.n_cells() >= self.buffer_points
+        {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Write out the buffered cells, update the counts and flush the file: afterwards the temp
+    /// file is a valid VTKHDF file holding every cell appended. On an HDF5 error the datasets
+    /// are shrunk back to the previous counts (best effort), the buffered cells are dropped and
+    /// the error is returned.
+    pub fn flush(&mut self) -> Result<(), VtkHdfError> {
+        if self.pending.is_empty() {
             return Ok(());
         }
-        let res = self.write_batch(batch);
-        match res {
+        let res = self.write_batch(&self.pending);
+        let (np, nc) = (self.pending.n_points(), self.pending.n_cells());
+        self.pending.clear();
+        match res.and_then(|()| self.flush_file()) {
             Ok(()) => {
-                self.n_points += batch.n_points();
-                self.n_cells += batch.n_cells();
-                self.flush()
+                self.n_points += np;
+                self.n_cells += nc;
+                Ok(())
             }
             Err(e) => {
                 self.rollback();
@@ -866,7 +998,10 @@ impl UnstructuredGridWriter {
 
     fn write_batch(&self, b: &CellBatch) -> Result<(), VtkHdfError> {
         let p = &self.tmp_path;
-        let ds = self.ds.as_ref().ok_or_else(|| invalid(p, "writer already finished"))?;
+        let ds = self
+            .ds
+            .as_ref()
+            .ok_or_else(|| invalid(p, "writer already finished"))?;
         let (np0, nc0) = (self.n_points, self.n_cells);
         let flat: Vec<f64> = b.points.iter().flat_map(|q| [q.x, q.y, 0.0]).collect();
         append_rows(&ds.points, np0, &flat, 3, p)?;
@@ -884,11 +1019,22 @@ impl UnstructuredGridWriter {
             .collect();
         // Offsets has n_cells + 1 rows (the leading 0).
         append_rows(&ds.offsets, nc0 + 1, &offsets, 1, p)?;
-        for ((spec, col), d) in self.layout.point_arrays.iter().zip(&b.point_data).zip(&ds.point_arrays)
+        for ((spec, col), d) in self
+            .layout
+            .point_arrays
+            .iter()
+            .zip(&b.point_data)
+            .zip(&ds.point_arrays)
         {
             append_column(d, np0, col, spec.components, p)?;
         }
-        for ((spec, col), d) in self.layout.cell_arrays.iter().zip(&b.cell_data).zip(&ds.cell_arrays) {
+        for ((spec, col), d) in self
+            .layout
+            .cell_arrays
+            .iter()
+            .zip(&b.cell_data)
+            .zip(&ds.cell_arrays)
+        {
             append_column(d, nc0, col, spec.components, p)?;
         }
         // Counts last: until they are written, readers see the previous consistent state.
@@ -917,19 +1063,30 @@ impl UnstructuredGridWriter {
         let _ = ds.number_of_points.write(&[np as i64]);
         let _ = ds.number_of_connectivity_ids.write(&[np as i64]);
         let _ = ds.number_of_cells.write(&[nc as i64]);
-        let _ = self.flush();
+        let _ = self.flush_file();
     }
 
-    /// Mark the file complete (`complete = 1`), close it and rename it to the final name.
-    /// Returns the final path.
+    /// Write out the buffered cells, mark the file complete (`complete = 1`), close it and
+    /// rename it to the final name. Returns the final path. If the write-out fails, the file is
+    /// still closed and renamed, as a partial file (`complete = 0`) holding the cells written
+    /// before, and the write-out error is returned.
     pub fn finish(mut self) -> Result<PathBuf, VtkHdfError> {
-        self.close_and_rename(true)
+        match self.flush() {
+            Ok(()) => self.close_and_rename(true),
+            Err(e) => {
+                let _ = self.close_and_rename(false);
+                Err(e)
+            }
+        }
     }
 
-    /// Close the file as it is (`complete = 0`: a valid file with the cells appended so far) and
-    /// rename it to the final name. This is also what dropping an unfinished writer does.
+    /// Write out the buffered cells, then close the file with `complete = 0` (a valid file
+    /// with every cell appended) and rename it to the final name. This is also what dropping
+    /// an unfinished writer does.
     pub fn finish_partial(mut self) -> Result<PathBuf, VtkHdfError> {
-        self.close_and_rename(false)
+        let flushed = self.flush();
+        let renamed = self.close_and_rename(false);
+        flushed.and(renamed)
     }
 
     fn close_and_rename(&mut self, complete: bool) -> Result<PathBuf, VtkHdfError> {
@@ -938,7 +1095,9 @@ impl UnstructuredGridWriter {
         let Some(file) = self.file.take() else {
             return Err(invalid(&p, "writer already finished"));
         };
-        let mark = file.attr("complete").and_then(|a| a.write_scalar(&u8::from(complete)));
+        let mark = file
+            .attr("complete")
+            .and_then(|a| a.write_scalar(&u8::from(complete)));
         let closed = mark.and_then(|()| file.flush()).and_then(|()| file.close());
         closed.ctx(&p, || "close".into())?;
         rename_into_place(&p, &self.final_path)?;
@@ -950,10 +1109,11 @@ impl Drop for UnstructuredGridWriter {
     /// An unfinished writer is closed and renamed as by [`UnstructuredGridWriter::finish_partial`];
     /// errors are reported on stderr (a destructor cannot return them).
     fn drop(&mut self) {
-        if self.file.is_some()
-            && let Err(e) = self.close_and_rename(false)
-        {
-            eprintln!("ricochet: could not close the unfinished file: {e}");
+        if self.file.is_some() {
+            let flushed = self.flush();
+            if let Err(e) = flushed.and(self.close_and_rename(false)) {
+                eprintln!("ricochet: could not close the unfinished file: {e}");
+            }
         }
     }
 }
@@ -1056,7 +1216,10 @@ pub fn write_image_data(
     for (i, &(name, comp, values)) in point_arrays.iter().enumerate() {
         check_array_name(name).map_err(|e| invalid(path, format!("point array {i}: {e}")))?;
         if !(1..=9).contains(&comp) {
-            return Err(invalid(path, format!("point array {name}: {comp} components")));
+            return Err(invalid(
+                path,
+                format!("point array {name}: {comp} components"),
+            ));
         }
         if values.len() != nx * ny * nz * comp {
             return Err(invalid(
@@ -1076,12 +1239,19 @@ pub fn write_image_data(
     let (stored, layered): (ImageGrid, Vec<Vec<f64>>) = if nz == 1 {
         let mut g = *grid;
         g.extent[5] = g.extent[4] + 1;
-        (g, point_arrays.iter().map(|a| [a.2, a.2].concat()).collect())
+        (
+            g,
+            point_arrays.iter().map(|a| [a.2, a.2].concat()).collect(),
+        )
     } else {
         (*grid, Vec::new())
     };
     let arrays: Vec<(&str, usize, &[f64])> = if nz == 1 {
-        point_arrays.iter().zip(&layered).map(|(a, v)| (a.0, a.1, v.as_slice())).collect()
+        point_arrays
+            .iter()
+            .zip(&layered)
+            .map(|(a, v)| (a.0, a.1, v.as_slice()))
+            .collect()
     } else {
         point_arrays.to_vec()
     };
@@ -1106,14 +1276,35 @@ fn write_image_contents(
     provenance.write(file, p)?;
     let root = create_root(file, VtkType::ImageData, p)?;
     let attr = |name: &str, r: hdf5::Result<hdf5::Attribute>| {
-        r.map(|_| ()).ctx(p, || format!("write /VTKHDF {name} attribute"))
+        r.map(|_| ())
+            .ctx(p, || format!("write /VTKHDF {name} attribute"))
     };
-    attr("WholeExtent", root.new_attr_builder().with_data(&grid.extent).create("WholeExtent"))?;
-    attr("Origin", root.new_attr_builder().with_data(&grid.origin).create("Origin"))?;
-    attr("Spacing", root.new_attr_builder().with_data(&grid.spacing).create("Spacing"))?;
+    attr(
+        "WholeExtent",
+        root.new_attr_builder()
+            .with_data(&grid.extent)
+            .create("WholeExtent"),
+    )?;
+    attr(
+        "Origin",
+        root.new_attr_builder()
+            .with_data(&grid.origin)
+            .create("Origin"),
+    )?;
+    attr(
+        "Spacing",
+        root.new_attr_builder()
+            .with_data(&grid.spacing)
+            .create("Spacing"),
+    )?;
     // ParaView 5.11 requires Direction.
     let direction = [1.0f64, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-    attr("Direction", root.new_attr_builder().with_data(&direction).create("Direction"))?;
+    attr(
+        "Direction",
+        root.new_attr_builder()
+            .with_data(&direction)
+            .create("Direction"),
+    )?;
     let pd = root.group("PointData").ctx(p, || "open PointData".into())?;
     let [nx, ny, nz] = grid.dims();
     for &(name, comp, values) in point_arrays {
@@ -1209,17 +1400,28 @@ fn open_root(path: &Path, expected: &str) -> Result<(File, Group, [i64; 2]), Vtk
         .map_err(|_| format_err(path, "/VTKHDF has no integer Version attribute"))?;
     let version = match v.as_slice() {
         [a, b] => [*a, *b],
-        _ => return Err(format_err(path, format!("/VTKHDF Version must be 2 integers, got {v:?}"))),
+        _ => {
+            return Err(format_err(
+                path,
+                format!("/VTKHDF Version must be 2 integers, got {v:?}"),
+            ));
+        }
     };
     if version[0] != 1 {
         return Err(format_err(
             path,
-            format!("VTKHDF Version {}.{} not supported (1.x expected)", version[0], version[1]),
+            format!(
+                "VTKHDF Version {}.{} not supported (1.x expected)",
+                version[0], version[1]
+            ),
         ));
     }
     let ty = read_type_attr(&root, path)?;
     if ty != expected {
-        return Err(format_err(path, format!("/VTKHDF Type is {ty:?}, expected {expected:?}")));
+        return Err(format_err(
+            path,
+            format!("/VTKHDF Type is {ty:?}, expected {expected:?}"),
+        ));
     }
     Ok((file, root, version))
 }
@@ -1243,14 +1445,20 @@ fn read_string_attr(attr: &hdf5::Attribute) -> Option<String> {
             }
         }
         TD::VarLenAscii => attr.read_scalar::<VarLenAscii>().ok()?.as_str().to_owned(),
-        TD::VarLenUnicode => attr.read_scalar::<VarLenUnicode>().ok()?.as_str().to_owned(),
+        TD::VarLenUnicode => attr
+            .read_scalar::<VarLenUnicode>()
+            .ok()?
+            .as_str()
+            .to_owned(),
         _ => return None,
     };
     Some(s.trim_end_matches(['\0', ' ']).to_owned())
 }
 
 fn read_type_attr(root: &Group, path: &Path) -> Result<String, VtkHdfError> {
-    let a = root.attr("Type").map_err(|_| format_err(path, "/VTKHDF has no Type attribute"))?;
+    let a = root
+        .attr("Type")
+        .map_err(|_| format_err(path, "/VTKHDF has no Type attribute"))?;
     read_string_attr(&a).ok_or_else(|| format_err(path, "/VTKHDF Type attribute is not a string"))
 }
 
@@ -1263,7 +1471,10 @@ fn read_provenance(file: &File) -> (BTreeMap<String, String>, Option<u8>) {
             out.insert(name, s);
         }
     }
-    let complete = file.attr("complete").and_then(|a| a.read_scalar::<u8>()).ok();
+    let complete = file
+        .attr("complete")
+        .and_then(|a| a.read_scalar::<u8>())
+        .ok();
     (out, complete)
 }
 
@@ -1282,7 +1493,8 @@ fn read_dataset<T: H5Type>(g: &Group, name: &str, path: &Path) -> Result<Vec<T>,
     let ds = g
         .dataset(name)
         .map_err(|_| format_err(path, format!("missing dataset {}/{name}", g.name())))?;
-    ds.read_raw::<T>().ctx(path, || format!("read {}/{name}", g.name()))
+    ds.read_raw::<T>()
+        .ctx(path, || format!("read {}/{name}", g.name()))
 }
 
 /// Read every dataset of a data group; `rank0` is the number of leading dimensions that index
@@ -1303,12 +1515,22 @@ fn read_arrays(
             _ => {
                 return Err(format_err(
                     path,
-                    format!("{full}: shape {shape:?} (expected {rank0} or {} dimensions)", rank0 + 1),
+                    format!(
+                        "{full}: shape {shape:?} (expected {rank0} or {} dimensions)",
+                        rank0 + 1
+                    ),
                 ));
             }
         };
         let values = ds.read_raw::<f64>().ctx(path, || format!("read {full}"))?;
-        out.insert(name, ReadArray { components, values, scalar: scalar_of(&ds) });
+        out.insert(
+            name,
+            ReadArray {
+                components,
+                values,
+                scalar: scalar_of(&ds),
+            },
+        );
     }
     Ok(out)
 }
@@ -1319,13 +1541,23 @@ pub fn read_unstructured_grid(path: &Path) -> Result<GridContents, VtkHdfError> 
     let one = |name: &str| -> Result<i64, VtkHdfError> {
         match read_dataset::<i64>(&root, name, path)?.as_slice() {
             [n] => Ok(*n),
-            v => Err(format_err(path, format!("{name}: {} partitions (1 supported)", v.len()))),
+            v => Err(format_err(
+                path,
+                format!("{name}: {} partitions (1 supported)", v.len()),
+            )),
         }
     };
-    let (np, nc, nci) = (one("NumberOfPoints")?, one("NumberOfCells")?, one("NumberOfConnectivityIds")?);
+    let (np, nc, nci) = (
+        one("NumberOfPoints")?,
+        one("NumberOfCells")?,
+        one("NumberOfConnectivityIds")?,
+    );
     let flat = read_dataset::<f64>(&root, "Points", path)?;
     if flat.len() % 3 != 0 || flat.len() / 3 != np as usize {
-        return Err(format_err(path, format!("Points has {} values for {np} points", flat.len())));
+        return Err(format_err(
+            path,
+            format!("Points has {} values for {np} points", flat.len()),
+        ));
     }
     let points = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     let types = read_dataset::<u8>(&root, "Types", path)?;
@@ -1334,16 +1566,26 @@ pub fn read_unstructured_grid(path: &Path) -> Result<GridContents, VtkHdfError> 
     if types.len() != nc as usize || offsets.len() != nc as usize + 1 {
         return Err(format_err(
             path,
-            format!("{} types, {} offsets for {nc} cells", types.len(), offsets.len()),
+            format!(
+                "{} types, {} offsets for {nc} cells",
+                types.len(),
+                offsets.len()
+            ),
         ));
     }
     if connectivity.len() != nci as usize {
         return Err(format_err(
             path,
-            format!("{} connectivity ids, NumberOfConnectivityIds = {nci}", connectivity.len()),
+            format!(
+                "{} connectivity ids, NumberOfConnectivityIds = {nci}",
+                connectivity.len()
+            ),
         ));
     }
-    let group = |name: &str| root.group(name).map_err(|_| format_err(path, format!("no {name} group")));
+    let group = |name: &str| {
+        root.group(name)
+            .map_err(|_| format_err(path, format!("no {name} group")))
+    };
     let point_data = read_arrays(&group("PointData")?, 1, path)?;
     let cell_data = read_arrays(&group("CellData")?, 1, path)?;
     group("FieldData")?;
@@ -1402,10 +1644,16 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         .and_then(|a| a.read_raw::<i64>())
         .map_err(|_| format_err(path, "/VTKHDF has no integer WholeExtent attribute"))?;
     let extent: [i64; 6] = ext.as_slice().try_into().map_err(|_| {
-        format_err(path, format!("WholeExtent has {} values, 6 expected", ext.len()))
+        format_err(
+            path,
+            format!("WholeExtent has {} values, 6 expected", ext.len()),
+        )
     })?;
     if (0..3).any(|a| extent[2 * a + 1] < extent[2 * a]) {
-        return Err(format_err(path, format!("WholeExtent {extent:?} is inverted")));
+        return Err(format_err(
+            path,
+            format!("WholeExtent {extent:?} is inverted"),
+        ));
     }
     let o = attr_f64("Origin", 3)?;
     let s = attr_f64("Spacing", 3)?;
@@ -1415,9 +1663,15 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
     } else {
         [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     };
-    let mut grid = ImageGrid { origin: [o[0], o[1], o[2]], spacing: [s[0], s[1], s[2]], extent };
+    let mut grid = ImageGrid {
+        origin: [o[0], o[1], o[2]],
+        spacing: [s[0], s[1], s[2]],
+        extent,
+    };
     let [nx, ny, nz] = grid.dims();
-    let pd = root.group("PointData").map_err(|_| format_err(path, "no PointData group"))?;
+    let pd = root
+        .group("PointData")
+        .map_err(|_| format_err(path, "no PointData group"))?;
     let mut point_data = BTreeMap::new();
     for ds in pd.datasets().ctx(path, || "list PointData".into())? {
         let full = ds.name();
@@ -1426,11 +1680,20 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         let components = image_components(&shape, [nz, ny, nx]).ok_or_else(|| {
             format_err(
                 path,
-                format!("{full}: shape {shape:?}, WholeExtent {extent:?} needs ({nz}, {ny}, {nx}[, k])"),
+                format!(
+                    "{full}: shape {shape:?}, WholeExtent {extent:?} needs ({nz}, {ny}, {nx}[, k])"
+                ),
             )
         })?;
         let values = ds.read_raw::<f64>().ctx(path, || format!("read {full}"))?;
-        point_data.insert(name, ReadArray { components, values, scalar: scalar_of(&ds) });
+        point_data.insert(
+            name,
+            ReadArray {
+                components,
+                values,
+                scalar: scalar_of(&ds),
+            },
+        );
     }
     let two_equal_layers = nz == 2
         && point_data.values().all(|a| {
@@ -1444,5 +1707,11 @@ pub fn read_image_data(path: &Path) -> Result<ImageContents, VtkHdfError> {
         }
     }
     let (provenance, _) = read_provenance(&file);
-    Ok(ImageContents { version, grid, direction, point_data, provenance })
+    Ok(ImageContents {
+        version,
+        grid,
+        direction,
+        point_data,
+        provenance,
+    })
 }
