@@ -4,12 +4,13 @@
 
 use std::sync::Arc;
 
+use crate::carrier::grid::{GasDefaults, GridField};
 use crate::carrier::{CarrierField, PotentialCylinder, Stagnation, Uniform};
 use crate::impact::{ImpactModel, Material};
 use crate::inject::Injection;
 use crate::integrate::IntegratorKind;
 use crate::physics::Effects;
-use crate::scene::{CarrierSpec, ContactRadius, Domain, Limits, Scene};
+use crate::scene::{CarrierSpec, ContactRadius, Domain, Limits, OutsidePolicy, Scene};
 use crate::state::Point2;
 use crate::walls::{Walls, WallsError};
 
@@ -46,10 +47,18 @@ pub struct World {
 
 impl World {
     /// Build the world for `scene`.
+    ///
+    /// A gridded carrier field must cover the domain (`outside = "error"`, the default: a
+    /// domain reaching beyond the grid is an error here, so no particle ever samples outside
+    /// it), or its edge is the domain boundary (`outside = "exit"`: the domain becomes its
+    /// intersection with the grid's bounds).
     pub fn build(scene: &Scene) -> Result<Self, WorldError> {
         let path = scene.source.path.display().to_string();
-        let carrier = build_carrier(scene).map_err(|message| WorldError::Carrier { path: path.clone(), message })?;
-        Self::with_carrier(scene, carrier)
+        let err = |message: String| WorldError::Carrier { path: path.clone(), message };
+        let (carrier, domain) = build_carrier(scene).map_err(err)?;
+        let mut world = Self::with_carrier(scene, carrier)?;
+        world.domain = domain;
+        Ok(world)
     }
 
     /// Build the world for `scene` with a caller-supplied carrier field (library use, tests).
@@ -86,20 +95,38 @@ impl World {
     }
 }
 
-fn build_carrier(scene: &Scene) -> Result<Arc<dyn CarrierField>, String> {
+/// The carrier field of `scene` and the domain it leaves (changed only by a grid with
+/// `outside = "exit"`).
+fn build_carrier(scene: &Scene) -> Result<(Arc<dyn CarrierField>, Domain), String> {
     let g = scene.gas;
+    let d = scene.domain;
     Ok(match &scene.carrier {
-        CarrierSpec::Uniform { velocity } => Arc::new(Uniform { velocity: *velocity, density: g.density, viscosity: g.viscosity }),
-        CarrierSpec::PotentialCylinder { centre, radius, free_stream } => Arc::new(PotentialCylinder {
-            centre: *centre,
-            radius: *radius,
-            free_stream: *free_stream,
-            density: g.density,
-            viscosity: g.viscosity,
-        }),
-        CarrierSpec::Stagnation { origin, normal, strain_rate } => Arc::new(Stagnation::new(*origin, *normal, *strain_rate, g.density, g.viscosity)),
-        CarrierSpec::Grid { path, .. } => {
-            return Err(format!("gridded carrier fields ({}) are not supported by this build yet", path.display()));
+        CarrierSpec::Uniform { velocity } => (Arc::new(Uniform::new(*velocity, g.density, g.viscosity)), d),
+        CarrierSpec::PotentialCylinder { centre, radius, free_stream } => {
+            (Arc::new(PotentialCylinder::new(*centre, *radius, *free_stream, g.density, g.viscosity)), d)
+        }
+        CarrierSpec::Stagnation { origin, normal, strain_rate } => {
+            (Arc::new(Stagnation::new(*origin, *normal, *strain_rate, g.density, g.viscosity)), d)
+        }
+        CarrierSpec::Grid { path, outside } => {
+            let field = GridField::open(path, GasDefaults { density: g.density, viscosity: g.viscosity }).map_err(|e| e.to_string())?;
+            let (lo, hi) = field.bounds();
+            let domain = match outside {
+                OutsidePolicy::Exit => Domain {
+                    min: Point2::new(d.min.x.max(lo.x), d.min.y.max(lo.y)),
+                    max: Point2::new(d.max.x.min(hi.x), d.max.y.min(hi.y)),
+                },
+                OutsidePolicy::Error => d,
+            };
+            let covered = domain.min.x >= lo.x && domain.min.y >= lo.y && domain.max.x <= hi.x && domain.max.y <= hi.y;
+            if !covered || domain.min.x >= domain.max.x || domain.min.y >= domain.max.y {
+                return Err(format!(
+                    "the domain x in [{}, {}], y in [{}, {}] m is not inside the gridded field {} (x in [{}, {}], y in [{}, {}] m); \
+                     shrink the domain, or set carrier.outside = \"exit\" to make the grid's edge the domain boundary",
+                    d.min.x, d.max.x, d.min.y, d.max.y, path.display(), lo.x, hi.x, lo.y, hi.y
+                ));
+            }
+            (Arc::new(field), domain)
         }
     })
 }

@@ -5,9 +5,10 @@
 //! - impacts: one VTK_VERTEX cell per impact at the contact point, with the full impact record;
 //! - concentration: VTKHDF ImageData of [`super::concentration`] at the cell centres.
 //!
-//! Trajectories and impacts stream chunk by chunk ([`UnstructuredGridWriter`]); the file under
-//! its final name appears by rename, and a run that stops early (Ctrl-C, an error) leaves a
-//! valid file with the particles finished so far (root attribute `complete = 0`).
+//! Trajectories and impacts stream chunk by chunk ([`UnstructuredGridWriter`], which buffers
+//! and writes out in large batches); the file under its final name appears by rename, and a run
+//! that stops early (Ctrl-C, an error) leaves a valid file with the particles finished so far
+//! (root attribute `complete = 0`).
 
 use std::path::{Path, PathBuf};
 
@@ -22,11 +23,6 @@ use crate::record::collect::GridSpec;
 use crate::scene::Scene;
 use crate::track::{Fate, ImpactEvent};
 use crate::world::World;
-
-/// Points (or impact cells) gathered before a batch is appended to its file: appends rewrite and
-/// recompress the partly filled last chunk of every dataset, so appending in large batches keeps
-/// compression cost linear. About 10 MB of memory at most per file.
-const FLUSH_POINTS: usize = 150_000;
 
 impl From<VtkHdfError> for RecordError {
     fn from(e: VtkHdfError) -> Self {
@@ -170,16 +166,13 @@ impl Recorder for TrajectoryRecorder {
                 push(&mut b.cell_data[k], c, r);
             }
         }
-        if b.n_points() >= FLUSH_POINTS {
-            self.writer.as_mut().expect("not finished").append_cells(b)?;
-            b.clear();
-        }
+        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        b.clear();
         Ok(())
     }
 
     fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        let mut w = self.writer.take().expect("finished once");
-        w.append_cells(&self.batch)?;
+        let w = self.writer.take().expect("finished once");
         let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
         Ok(vec![("trajectories".into(), path)])
     }
@@ -208,16 +201,13 @@ impl Recorder for ImpactRecorder {
                 push(&mut b.point_data[k], c, e);
             }
         }
-        if b.n_points() >= FLUSH_POINTS / 4 {
-            self.writer.as_mut().expect("not finished").append_cells(b)?;
-            b.clear();
-        }
+        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        b.clear();
         Ok(())
     }
 
     fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        let mut w = self.writer.take().expect("finished once");
-        w.append_cells(&self.batch)?;
+        let w = self.writer.take().expect("finished once");
         let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
         Ok(vec![("impacts".into(), path)])
     }
@@ -287,24 +277,4 @@ pub fn recorders_for(scene: &Scene, world: &World, out_dir: &Path) -> Result<Vec
         v.push(Box::new(ConcentrationRecorder::new(out_dir.join(&c.file), grid, norm, prov.clone())));
     }
     Ok(v)
-}
-
-impl Drop for TrajectoryRecorder {
-    /// Dropped without `finish` (the run failed): append what is buffered; the writer then
-    /// closes the file as a valid partial file (`complete = 0`).
-    fn drop(&mut self) {
-        if let Some(w) = self.writer.as_mut() {
-            let _ = w.append_cells(&self.batch);
-        }
-    }
-}
-
-impl Drop for ImpactRecorder {
-    /// Dropped without `finish` (the run failed): append what is buffered; the writer then
-    /// closes the file as a valid partial file (`complete = 0`).
-    fn drop(&mut self) {
-        if let Some(w) = self.writer.as_mut() {
-            let _ = w.append_cells(&self.batch);
-        }
-    }
 }

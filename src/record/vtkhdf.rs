@@ -64,7 +64,7 @@ pub const VTK_POLY_LINE: u8 = 4;
 /// Rows per chunk of every resizable dataset (a chunk of `Points` is 8192 × 3 float64 = 192 KiB).
 const CHUNK_ROWS: usize = 8192;
 /// Deflate level of every chunked dataset (zlib 0–9).
-const DEFLATE_LEVEL: u8 = 4;
+const DEFLATE_LEVEL: u8 = 1;
 
 /// An error of the VTKHDF layer: the file, and what failed.
 #[derive(Debug, thiserror::Error)]

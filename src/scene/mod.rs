@@ -110,9 +110,11 @@ pub enum CarrierSpec {
 /// What happens to a particle outside a gridded carrier field.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutsidePolicy {
-    /// It is an error (the particle ends with an error fate).
+    /// The domain must lie inside the grid (checked when the world is built), so no particle
+    /// ever leaves the grid without leaving the domain.
     Error,
-    /// The particle has exited.
+    /// The grid's edge is the domain boundary: the domain is cut to the grid, and a particle
+    /// leaving the grid has exited.
     Exit,
 }
 
