@@ -85,6 +85,8 @@ impl Picture {
             .configure_mesh()
             .x_desc("x (m)")
             .y_desc("y (m)")
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
             .disable_mesh()
             .draw()
             .map_err(err)?;
@@ -117,7 +119,14 @@ impl Picture {
             .caption("ω (rad/s)", ("sans-serif", 14))
             .build_cartesian_2d(0.0..1.0, -lim..lim)
             .map_err(err)?;
-        cb.configure_mesh().disable_x_axis().disable_mesh().y_labels(7).y_label_formatter(&|v| format!("{v:.2e}")).draw().map_err(err)?;
+        cb.configure_mesh()
+            .disable_x_axis()
+            .disable_mesh()
+            .y_labels(7)
+            .y_label_style(("sans-serif", 13))
+            .y_label_formatter(&|v| format!("{v:.1e}"))
+            .draw()
+            .map_err(err)?;
         let n = 100;
         cb.draw_series((0..n).map(|k| {
             let a = -lim + 2.0 * lim * k as f64 / n as f64;
@@ -140,13 +149,15 @@ pub fn spin_colour(s: f64) -> RGBColor {
     RGBColor(mix(grey.0, end.0), mix(grey.1, end.1), mix(grey.2, end.2))
 }
 
-/// Pixel size with the domain's aspect ratio (plus room for the colour bar).
+/// Pixel size giving the plot area the domain's aspect ratio (equal scales on x and y), plus
+/// room for caption, axis labels and the colour bar. Very elongated domains are clamped.
 fn pixel_size(min: (f64, f64), max: (f64, f64)) -> (u32, u32) {
     let (wx, wy) = (max.0 - min.0, max.1 - min.1);
     let aspect = (wy / wx).clamp(0.05, 20.0);
-    let w = 900.0;
-    let h = (w * aspect).clamp(200.0, 1400.0) + 90.0;
-    (w as u32 + 110, h as u32)
+    // chart: margin 10 on each side, y label area 60, x label area 40, caption ≈ 30
+    let plot_w = 830.0;
+    let plot_h = (plot_w * aspect).clamp(150.0, 1400.0);
+    ((plot_w + 80.0) as u32 + 110, (plot_h + 90.0) as u32)
 }
 
 /// Keeps every `stride`-th particle's trajectory (at most `max_particles`) and draws at finish.
