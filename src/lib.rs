@@ -27,6 +27,7 @@
 //! | [`track`] | the loop for one particle: step, contact, impact, restart; ends with a [`track::Fate`] |
 //! | [`record`] | consumers of tracker results: HDF5 writers, concentration grid, run summary |
 //! | [`run`] | the parallel, deterministic run of a whole scene |
+//! | [`compare`] | two scenes on the same particles: concentration fields, reflected-path metrics, table, pictures |
 //! | [`cli`] | the command-line front end (thin: every command is a library call) |
 //!
 //! Units are SI throughout; angles in radians unless a name says `_deg`.
@@ -36,6 +37,7 @@
 
 pub mod carrier;
 pub mod cli;
+pub mod compare;
 pub mod impact;
 pub mod inject;
 pub mod integrate;

@@ -1,0 +1,235 @@
+//! Concentration n/n∞ on a grid, per population, from the tracker's residence contributions.
+//!
+//! ## Normalisation
+//!
+//! A line injector of length L releasing N particles, each moving at speed U_in normal to the
+//! line, stands for a steady particle flux Ṅ per unit time through the line with number density
+//! n∞ = Ṅ/(U_in L) just upstream of it. In the steady state the mean number of particles in a
+//! cell of area A is Ṅ times the mean residence time in the cell per released particle,
+//! Ṅ · Σ_i dt_i / N, so
+//!
+//! ```text
+//! n / n∞ = U_in · L / (N · A) · Σ_i dt_i        (dt_i: residence time of particle i in the cell)
+//! ```
+//!
+//! U_in is taken per injector as the mean over its particles of |v₀ · n̂| (v₀ the injection
+//! velocity, n̂ the unit normal of the line); with `velocity = "gas"` at x = −5R in S2 it is
+//! 0.96–0.97 U. Several line injectors add their own contributions, each normalised by itself
+//! (meaningful when they continue one line at one density). Point and CSV injectors have no
+//! line: the concentration is then not defined and [`Weights::new`] refuses them.
+//!
+//! Cells cut by a body count with their full area A (their n/n∞ is low by the solid fraction).
+//! Residence times come from [`crate::record::collect::Collector`], which samples each
+//! integration step at least twice per cell width.
+
+use serde::Serialize;
+
+use crate::inject::ParticleInit;
+use crate::record::collect::{GridSpec, Residence};
+use crate::scene::Injector;
+
+/// The two populations and their sum.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fields {
+    pub grid: GridSpec,
+    /// Particles that have not hit a wall yet (n/n∞), `iy * nx + ix`.
+    pub incident: Vec<f64>,
+    /// Particles after ≥ 1 impact (n/n∞).
+    pub reflected: Vec<f64>,
+}
+
+impl Fields {
+    pub fn new(grid: GridSpec) -> Self {
+        let n = grid.nx * grid.ny;
+        Self { grid, incident: vec![0.0; n], reflected: vec![0.0; n] }
+    }
+
+    /// Cell area A (m²).
+    pub fn cell_area(&self) -> f64 {
+        let (dx, dy) = self.grid.spacing();
+        dx * dy
+    }
+
+    /// Add one particle's residence list with weight `w` = U_in L / N (m²/s) of its injector.
+    pub fn add(&mut self, residence: &[Residence], w: f64) {
+        let k = w / self.cell_area();
+        for r in residence {
+            let c = r.cell as usize;
+            let target = if r.population == 0 { &mut self.incident } else { &mut self.reflected };
+            if let Some(v) = target.get_mut(c) {
+                *v += r.dt * k;
+            }
+        }
+    }
+
+    /// Incident + reflected.
+    pub fn total(&self) -> Vec<f64> {
+        self.incident.iter().zip(&self.reflected).map(|(a, b)| a + b).collect()
+    }
+
+    /// Centre of cell (ix, iy) (m).
+    pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
+        let (dx, dy) = self.grid.spacing();
+        (self.grid.min.x + (ix as f64 + 0.5) * dx, self.grid.min.y + (iy as f64 + 0.5) * dy)
+    }
+}
+
+/// Concentration weights U_in L / N (m²/s) per injector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Weights {
+    pub per_injector: Vec<f64>,
+    /// U_in per injector (m/s).
+    pub u_in: Vec<f64>,
+}
+
+impl Weights {
+    /// From the injectors and the injected particles (in id order). Errors name the injector
+    /// that has no line, or a line whose particles do not cross it.
+    pub fn new(injectors: &[Injector], inits: &[ParticleInit]) -> Result<Self, String> {
+        let mut sum = vec![0.0; injectors.len()];
+        let mut count = vec![0u64; injectors.len()];
+        for p in inits {
+            if let Some(Injector::Line { start, end, .. }) = injectors.get(p.injector) {
+                let t = (end - start).normalize();
+                let n = crate::state::Vec2::new(-t.y, t.x);
+                sum[p.injector] += p.state.vel.dot(&n).abs();
+                count[p.injector] += 1;
+            }
+        }
+        let mut per_injector = Vec::with_capacity(injectors.len());
+        let mut u_in = Vec::with_capacity(injectors.len());
+        for (k, inj) in injectors.iter().enumerate() {
+            let Injector::Line { start, end, count: n, .. } = inj else {
+                return Err(format!(
+                    "injectors[{k}] is a {} injector: the concentration n/n∞ is defined for line injectors only (the flux through the line sets n∞)",
+                    if matches!(inj, Injector::Point { .. }) { "point" } else { "csv" }
+                ));
+            };
+            let u = if count[k] > 0 { sum[k] / count[k] as f64 } else { 0.0 };
+            if !(u > 0.0 && u.is_finite()) {
+                return Err(format!("injectors[{k}]: the particles do not move across the line (mean normal speed {u} m/s), so n∞ is undefined"));
+            }
+            per_injector.push(u * (end - start).norm() / *n as f64);
+            u_in.push(u);
+        }
+        Ok(Self { per_injector, u_in })
+    }
+}
+
+/// The largest value of a field over the cells whose centre is at x < `x_below` (m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Peak {
+    /// n/n∞.
+    pub value: f64,
+    /// Centre of the cell (m).
+    pub x: f64,
+    pub y: f64,
+}
+
+/// The peak of `values` over cells with centre x < `x_below`; `None` if there is none or all
+/// are zero.
+pub fn peak_upstream(f: &Fields, values: &[f64], x_below: f64) -> Option<Peak> {
+    let mut best: Option<Peak> = None;
+    for iy in 0..f.grid.ny {
+        for ix in 0..f.grid.nx {
+            let (x, y) = f.centre(ix, iy);
+            let v = values[iy * f.grid.nx + ix];
+            if x < x_below && v > 0.0 && best.is_none_or(|b| v > b.value) {
+                best = Some(Peak { value: v, x, y });
+            }
+        }
+    }
+    best
+}
+
+/// The reflected layer on the stagnation line.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Layer {
+    /// Distance from the body's leading edge upstream to where the band-mean reflected n/n∞
+    /// falls below `threshold` × its peak, going upstream from the peak (m).
+    pub width: f64,
+    /// The band-mean peak (n/n∞) and the x of its column centre (m).
+    pub peak: f64,
+    pub peak_x: f64,
+    /// The grid ended before the concentration fell below the threshold: `width` is a lower
+    /// bound.
+    pub reaches_grid_edge: bool,
+}
+
+/// Reflected-layer width. For every grid column with centre x < `x_le` (upstream of the
+/// leading edge), average the reflected field over the rows whose centre has
+/// |y − `y_axis`| ≤ `half_band`; find the column of the largest mean; walk upstream from it to
+/// the first column whose mean is below `threshold` × peak; interpolate linearly between the
+/// two column centres for the x where the mean equals the threshold. Width = `x_le` − that x.
+/// `None` when no reflected particle is in the band upstream of the body.
+pub fn layer_width(f: &Fields, x_le: f64, y_axis: f64, half_band: f64, threshold: f64) -> Option<Layer> {
+    let g = f.grid;
+    let rows: Vec<usize> = (0..g.ny).filter(|&iy| (f.centre(0, iy).1 - y_axis).abs() <= half_band).collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let cols: Vec<(f64, f64)> = (0..g.nx)
+        .map(|ix| (f.centre(ix, 0).0, rows.iter().map(|&iy| f.reflected[iy * g.nx + ix]).sum::<f64>() / rows.len() as f64))
+        .take_while(|&(x, _)| x < x_le)
+        .collect();
+    let (ipk, &(peak_x, peak)) = cols.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1))?;
+    if peak <= 0.0 {
+        return None;
+    }
+    let thr = threshold * peak;
+    for i in (0..ipk).rev() {
+        let (x0, c0) = cols[i];
+        if c0 < thr {
+            let (x1, c1) = cols[i + 1];
+            let x = x0 + (thr - c0) / (c1 - c0) * (x1 - x0);
+            return Some(Layer { width: x_le - x, peak, peak_x, reaches_grid_edge: false });
+        }
+    }
+    Some(Layer { width: x_le - g.min.x, peak, peak_x, reaches_grid_edge: true })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::Point2;
+
+    fn grid() -> GridSpec {
+        GridSpec { nx: 10, ny: 4, min: Point2::new(-1.0, -0.2), max: Point2::new(0.0, 0.2) }
+    }
+
+    #[test]
+    fn layer_width_interpolates_the_threshold() {
+        // Columns at x = −0.95, −0.85, …, −0.05; reflected mean 0 up to x = −0.55, then
+        // c(x) rising linearly to 1 at the last column; threshold 0.05 of the peak.
+        let mut f = Fields::new(grid());
+        for ix in 0..10 {
+            let (x, _) = f.centre(ix, 0);
+            let c = if x > -0.5 { (x + 0.55) / 0.5 } else { 0.0 };
+            for iy in 0..4 {
+                f.reflected[iy * 10 + ix] = c;
+            }
+        }
+        // Peak column x = −0.05 (c = 1); walking upstream, the first column below 0.05 is
+        // x = −0.55 (c = 0), the next one downstream x = −0.45 with c = 0.2: the threshold
+        // is crossed at x = −0.55 + 0.05/0.2 · 0.1 = −0.525. With x_le = 0: width 0.525.
+        let l = layer_width(&f, 0.0, 0.0, 0.2, 0.05).unwrap();
+        assert!((l.width - 0.525).abs() < 1e-12, "{l:?}");
+        assert!((l.peak - 1.0).abs() < 1e-12 && !l.reaches_grid_edge);
+    }
+
+    #[test]
+    fn layer_without_reflected_particles_is_none() {
+        let f = Fields::new(grid());
+        assert_eq!(layer_width(&f, 0.0, 0.0, 0.2, 0.05), None);
+    }
+
+    #[test]
+    fn peak_upstream_ignores_downstream_cells() {
+        let mut f = Fields::new(grid());
+        f.reflected[9] = 5.0; // x = −0.05
+        f.reflected[3] = 2.0; // x = −0.65
+        let p = peak_upstream(&f, &f.reflected.clone(), -0.1).unwrap();
+        assert_eq!(p.value, 2.0);
+        assert!((p.x + 0.65).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,557 @@
+//! Two scenes on the same particles: what rotation after recoil changes in the particle flow.
+//!
+//! [`compare`] runs scene A and scene B over identical injections (checked: same injectors,
+//! seed, particles, and particle by particle the same initial state), and measures in each:
+//!
+//! - the concentration n/n∞ of the incident population, the reflected population (after ≥ 1
+//!   impact) and their sum on a grid ([`field`]; normalisation documented there);
+//! - per reflected particle, exactly from the integrator's dense output ([`path`]): the smallest
+//!   x reached after the first impact and the first crossing of the station x = x_c;
+//! - the table of quantities that separate the cases ([`table`]).
+//!
+//! ## Reference geometry
+//!
+//! Body 0 of scene A is the reference body. From its bounding box: the leading edge x_le (its
+//! smallest x), the length scale R (half its height: the radius of a circle), the axis y_c and
+//! the crossing station x_c (the centre of the box). For S2: x_le = −R, x_c = 0, y_c = 0.
+//!
+//! ## Definitions of the table
+//!
+//! - second-hit share: particles with ≥ 2 impacts / particles with ≥ 1 impact.
+//! - upstream reach of a reflected particle: x_le − (smallest centre x after its first impact),
+//!   in m and in R; positive when it went upstream of the leading edge. Over all particles that
+//!   hit.
+//! - crossing: |y − y_c| at the first crossing of x = x_c after the first impact, over the
+//!   reflected particles that cross it before leaving the domain.
+//! - peak in front: the largest total n/n∞ over the grid cells whose centre has x < x_c.
+//! - reflected-layer width ([`field::layer_width`]): on the stagnation line, the band
+//!   |y − y_c| ≤ 0.25 R, the band-averaged reflected n/n∞ per grid column upstream of x_le;
+//!   from its peak column walk upstream to where it falls below 5 % of that peak; the width is
+//!   the distance from x_le to that point.
+//!
+//! The result does not depend on the number of threads: every particle has its own random
+//! stream and every sum is merged in particle order.
+
+pub mod draw;
+pub mod field;
+pub mod output;
+pub mod path;
+pub mod stats;
+pub mod table;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::inject::ParticleInit;
+use crate::integrate::Rhs;
+use crate::physics::{DynamicsVisitor, with_dynamics};
+use crate::record::collect::{CollectSpec, Collector, GridSpec, ParticleResult};
+use crate::record::summary::Summary;
+use crate::scene::{Injector, Sampling, Scene};
+use crate::state::ParticleState;
+use crate::track::{Fate, ImpactEvent, Observer, Segment, track_particle};
+use crate::world::World;
+use field::{Fields, Layer, Peak, Weights};
+use path::{PathObserver, ReflectedPath};
+use stats::Distribution;
+
+/// Options of a comparison.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareOptions {
+    /// Worker threads (≥ 1).
+    pub threads: usize,
+    /// Multiply the particle count of every injector by this (≥ 1), in both scenes.
+    pub particles_scale: u32,
+    /// Concentration grid; default: scene A's `[output.concentration]` grid, else the domain
+    /// with 240 columns and square cells.
+    pub grid: Option<GridSpec>,
+    /// Trajectories kept per scene for the pictures (every k-th particle).
+    pub max_trajectories: usize,
+    /// Half-width of the stagnation-line band of the layer width, in units of R.
+    pub band_half_width: f64,
+    /// Fraction of the peak at which the reflected layer ends.
+    pub layer_threshold: f64,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        Self { threads: 1, particles_scale: 1, grid: None, max_trajectories: 160, band_half_width: 0.25, layer_threshold: 0.05 }
+    }
+}
+
+/// Errors of a comparison.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    #[error("the scenes do not inject the same particles:\n  {}", .0.join("\n  "))]
+    DifferentInjection(Vec<String>),
+    #[error("{0}")]
+    Setup(String),
+    #[error("{path}: {message}")]
+    File { path: String, message: String },
+}
+
+/// The reference geometry taken from body 0 of scene A (m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Reference {
+    /// Leading edge x_le (smallest x of the body).
+    pub leading_edge_x: f64,
+    /// Length scale R (half the body's height).
+    pub length: f64,
+    /// Axis y_c and crossing station x_c (centre of the body's bounding box).
+    pub axis_y: f64,
+    pub station_x: f64,
+}
+
+/// A trajectory for the pictures: particle id and (x, y, ω) per point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track {
+    pub id: u64,
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// The quantities that separate the cases, for one scene.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Particles injected, hitting a body at least once, at least twice.
+    pub particles: u64,
+    pub hit: u64,
+    pub hit_twice: u64,
+    /// hit_twice / hit.
+    pub second_hit_share: Option<f64>,
+    /// Impacts per particle that hit.
+    pub mean_impacts_per_hit: Option<f64>,
+    /// x_le − min x after the first impact (m), over particles that hit.
+    pub upstream_reach_m: Distribution,
+    /// |y − y_c| at the first crossing of x = x_c after the first impact (m).
+    pub crossing_abs_y_m: Distribution,
+    /// Largest total n/n∞ over cells with centre x < x_c.
+    pub peak_front: Option<Peak>,
+    /// Reflected-layer width on the stagnation line.
+    pub layer: Option<Layer>,
+    /// Spin |ω| (rad/s) and speed (m/s) just after the first impact, over particles that hit.
+    pub first_rebound_abs_omega: Distribution,
+    pub first_rebound_speed: Distribution,
+}
+
+/// One scene's results.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub scene_name: String,
+    pub impact_model: String,
+    pub summary: Summary,
+    pub metrics: Metrics,
+    pub fields: Fields,
+    pub tracks: Vec<Track>,
+    /// Contact points of all impacts (at most 200 000) (m).
+    pub impact_points: Vec<(f64, f64)>,
+    /// Per-particle reflected-path metrics, in particle order.
+    pub paths: Vec<ReflectedPath>,
+}
+
+/// The comparison of two scenes.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    pub a: Case,
+    pub b: Case,
+    pub reference: Reference,
+    pub grid: GridSpec,
+    /// U_in per injector (m/s), the concentration normalisation.
+    pub u_in: Vec<f64>,
+    /// Particles per scene.
+    pub particles: u64,
+    pub particles_scale: u32,
+    /// Outlines of the bodies of scene A, for pictures (m).
+    pub bodies: Vec<Vec<(f64, f64)>>,
+    /// The domain of scene A (m).
+    pub domain: ((f64, f64), (f64, f64)),
+}
+
+impl Comparison {
+    /// A − B of the incident, reflected and total fields.
+    pub fn difference(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let d = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a - b).collect::<Vec<f64>>();
+        (
+            d(&self.a.fields.incident, &self.b.fields.incident),
+            d(&self.a.fields.reflected, &self.b.fields.reflected),
+            d(&self.a.fields.total(), &self.b.fields.total()),
+        )
+    }
+
+    /// The table of [`table::rows`].
+    pub fn table(&self) -> Vec<table::Row> {
+        table::rows(self)
+    }
+}
+
+/// `scene` with the particle count of every line and point injector multiplied by `k`.
+/// CSV injectors cannot be scaled (`k` must then be 1).
+pub fn scale_particles(scene: &Scene, k: u32) -> Result<Scene, CompareError> {
+    if k == 0 {
+        return Err(CompareError::Setup("--particles-scale must be at least 1".into()));
+    }
+    let mut s = scene.clone();
+    if k == 1 {
+        return Ok(s);
+    }
+    for (i, inj) in s.injectors.iter_mut().enumerate() {
+        match inj {
+            Injector::Line { count, .. } | Injector::Point { count, .. } => {
+                *count = count.checked_mul(k as usize).ok_or_else(|| CompareError::Setup(format!("injectors[{i}]: {count} × {k} particles is too many")))?;
+            }
+            Injector::Csv { path, .. } => {
+                return Err(CompareError::Setup(format!(
+                    "{}: injectors[{i}] reads its particles from {}: a CSV injector cannot be scaled by --particles-scale {k}",
+                    scene.source.path.display(),
+                    path.display()
+                )));
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// What differs between the injections of `a` and `b` (empty if they agree). Compares seed,
+/// injectors and particle properties, then every initial state (a `velocity = "gas"` injector
+/// takes the velocity of each scene's carrier).
+pub fn injection_differences(a: &Scene, wa: &World, b: &Scene, wb: &World) -> Vec<String> {
+    let mut out = Vec::new();
+    if a.seed != b.seed {
+        out.push(format!("seed: {} in A, {} in B", a.seed, b.seed));
+    }
+    if a.injectors.len() != b.injectors.len() {
+        out.push(format!("injectors: {} in A, {} in B", a.injectors.len(), b.injectors.len()));
+    } else {
+        for (k, (ia, ib)) in a.injectors.iter().zip(&b.injectors).enumerate() {
+            if ia != ib {
+                out.push(format!("injectors[{k}]: {} in A, {} in B", describe_injector(ia), describe_injector(ib)));
+            }
+        }
+    }
+    let (pa, pb) = (&a.particles, &b.particles);
+    if pa.density != pb.density {
+        out.push(format!("particles.density: {} in A, {} in B (kg/m³)", pa.density, pb.density));
+    }
+    if pa.diameter != pb.diameter {
+        out.push(format!("particles.diameter: {:?} in A, {:?} in B", pa.diameter, pb.diameter));
+    }
+    if pa.initial_spin != pb.initial_spin {
+        out.push(format!("particles.initial_spin: {} in A, {} in B (rad/s)", pa.initial_spin, pb.initial_spin));
+    }
+    if out.is_empty() {
+        let n = wa.injection.len();
+        for id in 0..n {
+            let (ia, ib) = (wa.injection.particle(id, &*wa.carrier), wb.injection.particle(id, &*wb.carrier));
+            if ia != ib {
+                out.push(format!(
+                    "particle {id} starts at {:?} with velocity {:?} m/s in A, at {:?} with {:?} m/s in B (an injector with velocity = \"gas\" takes each scene's carrier: the carriers differ at the injection points)",
+                    (ia.state.pos.x, ia.state.pos.y),
+                    (ia.state.vel.x, ia.state.vel.y),
+                    (ib.state.pos.x, ib.state.pos.y),
+                    (ib.state.vel.x, ib.state.vel.y)
+                ));
+                break;
+            }
+        }
+    }
+    out
+}
+
+fn describe_injector(i: &Injector) -> String {
+    match i {
+        Injector::Line { start, end, count, spacing, velocity } => {
+            format!("line from ({}, {}) to ({}, {}), {count} particles, {spacing:?} spacing, velocity {velocity:?}", start.x, start.y, end.x, end.y)
+        }
+        Injector::Point { at, count, velocity } => format!("point at ({}, {}), {count} particles, velocity {velocity:?}", at.x, at.y),
+        Injector::Csv { path, rows } => format!("CSV {} with {} rows", path.display(), rows.len()),
+    }
+}
+
+/// Run `a` and `b` on the same particles and measure both. See the module doc for what is
+/// measured and how.
+pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison, CompareError> {
+    let a = scale_particles(a, opts.particles_scale)?;
+    let b = scale_particles(b, opts.particles_scale)?;
+    let wa = World::build(&a).map_err(|e| CompareError::Setup(e.to_string()))?;
+    let wb = World::build(&b).map_err(|e| CompareError::Setup(e.to_string()))?;
+    let diffs = injection_differences(&a, &wa, &b, &wb);
+    if !diffs.is_empty() {
+        return Err(CompareError::DifferentInjection(diffs));
+    }
+    let reference = reference_of(&wa, &a)?;
+    let grid = opts.grid.unwrap_or_else(|| default_grid(&a));
+    if !(grid.nx > 0 && grid.ny > 0 && grid.max.x > grid.min.x && grid.max.y > grid.min.y) {
+        return Err(CompareError::Setup(format!("concentration grid {grid:?} is empty")));
+    }
+    let n = wa.injection.len();
+    let inits: Vec<ParticleInit> = (0..n).map(|id| wa.injection.particle(id, &*wa.carrier)).collect();
+    let weights = Weights::new(&a.injectors, &inits).map_err(CompareError::Setup)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.max(1))
+        .build()
+        .map_err(|e| CompareError::Setup(format!("could not start {} worker threads: {e}", opts.threads)))?;
+    let stride = n.div_ceil(opts.max_trajectories.max(1) as u64).max(1);
+    let setup = CaseSetup { grid, reference, weights: &weights, stride, opts };
+    let ca = run_case(&a, &wa, &inits, &pool, &setup);
+    let cb = run_case(&b, &wb, &inits, &pool, &setup);
+    let bodies = (0..wa.walls.len()).map(|i| wa.walls.body_outline(i, 180).into_iter().map(|p| (p.x, p.y)).collect()).collect();
+    Ok(Comparison {
+        a: ca,
+        b: cb,
+        reference,
+        grid,
+        u_in: weights.u_in.clone(),
+        particles: n,
+        particles_scale: opts.particles_scale,
+        bodies,
+        domain: ((wa.domain.min.x, wa.domain.min.y), (wa.domain.max.x, wa.domain.max.y)),
+    })
+}
+
+fn reference_of(world: &World, scene: &Scene) -> Result<Reference, CompareError> {
+    let body = world.walls.body(0).ok_or_else(|| {
+        CompareError::Setup(format!("{}: compare needs a body (body 0 sets the leading edge, the length scale R and the station x_c)", scene.source.path.display()))
+    })?;
+    let (lo, hi) = (body.aabb.mins, body.aabb.maxs);
+    let length = 0.5 * (hi.y - lo.y);
+    if !(length > 0.0) {
+        return Err(CompareError::Setup(format!("{}: body 0 has no height: cannot take R from it", scene.source.path.display())));
+    }
+    Ok(Reference { leading_edge_x: lo.x, length, axis_y: 0.5 * (lo.y + hi.y), station_x: 0.5 * (lo.x + hi.x) })
+}
+
+fn default_grid(scene: &Scene) -> GridSpec {
+    if let Some(c) = &scene.output.concentration {
+        return GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max };
+    }
+    let d = scene.domain;
+    let nx = 240;
+    let dx = (d.max.x - d.min.x) / nx as f64;
+    let ny = (((d.max.y - d.min.y) / dx).round() as usize).max(1);
+    GridSpec { nx, ny, min: d.min, max: d.max }
+}
+
+struct CaseSetup<'a> {
+    grid: GridSpec,
+    reference: Reference,
+    weights: &'a Weights,
+    stride: u64,
+    opts: &'a CompareOptions,
+}
+
+/// Collector + path metrics in one observer.
+struct Both {
+    collector: Collector,
+    path: PathObserver,
+}
+
+impl Observer for Both {
+    fn start(&mut self, init: &ParticleInit) {
+        self.collector.start(init);
+        self.path.start(init);
+    }
+    fn segment(&mut self, seg: &Segment<'_>) {
+        self.collector.segment(seg);
+        self.path.segment(seg);
+    }
+    fn impact(&mut self, e: &ImpactEvent, before: &ParticleState, after: &ParticleState) {
+        self.collector.impact(e, before, after);
+        self.path.impact(e, before, after);
+    }
+    fn end(&mut self, fate: Fate, last: &ParticleState) {
+        self.collector.end(fate, last);
+        self.path.end(fate, last);
+    }
+}
+
+/// Track one particle with the collector (spec) and the path metrics (station x).
+pub fn track_with_path(world: &World, init: &ParticleInit, spec: CollectSpec, station_x: f64) -> (ParticleResult, ReflectedPath) {
+    struct Visit<'a> {
+        world: &'a World,
+        init: &'a ParticleInit,
+        spec: CollectSpec,
+        station_x: f64,
+    }
+    impl DynamicsVisitor for Visit<'_> {
+        type Output = (ParticleResult, ReflectedPath);
+        fn visit<R: Rhs>(self, rhs: &R) -> Self::Output {
+            let mut obs = Both { collector: Collector::new(self.spec), path: PathObserver::new(self.station_x) };
+            let outcome = track_particle(self.world, rhs, self.init, &mut obs);
+            (obs.collector.finish(outcome), obs.path.finish())
+        }
+    }
+    with_dynamics(&world.effects, &*world.carrier, init.props, Visit { world, init, spec, station_x })
+}
+
+const CHUNK: usize = 512;
+const MAX_IMPACT_POINTS: usize = 200_000;
+
+fn run_case(scene: &Scene, world: &World, inits: &[ParticleInit], pool: &rayon::ThreadPool, s: &CaseSetup<'_>) -> Case {
+    let started = std::time::Instant::now();
+    let r = s.reference;
+    // Pictures: sample every 1/20 of the time the free stream takes to cross R.
+    let u_ref = s.weights.u_in.iter().copied().fold(0.0, f64::max).max(1e-12);
+    let picture_dt = r.length / (20.0 * u_ref);
+    let mut summary = Summary::new(&scene.name, inits.len() as u64, s.opts.threads);
+    let mut fields = Fields::new(s.grid);
+    let mut tracks = Vec::new();
+    let mut impact_points = Vec::new();
+    let mut paths = Vec::with_capacity(inits.len());
+    let (mut impacts_of_hit, mut reach, mut crossing, mut om, mut sp) = (0u64, Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for chunk in inits.chunks(CHUNK) {
+        let results: Vec<(ParticleResult, ReflectedPath)> = pool.install(|| {
+            chunk
+                .par_iter()
+                .map(|init| {
+                    let keep = init.id % s.stride == 0;
+                    let spec = CollectSpec { sampling: keep.then_some(Sampling::EveryDt(picture_dt)), impacts: true, grid: Some(s.grid) };
+                    track_with_path(world, init, spec, r.station_x)
+                })
+                .collect()
+        });
+        for (res, p) in results {
+            summary.add(world, &res);
+            fields.add(&res.residence, s.weights.per_injector[res.init.injector]);
+            for e in &res.impacts {
+                if impact_points.len() < MAX_IMPACT_POINTS {
+                    impact_points.push((e.point.x, e.point.y));
+                }
+            }
+            if !res.samples.is_empty() {
+                tracks.push(Track { id: res.init.id, points: res.samples.iter().map(|q| (q.state.pos.x, q.state.pos.y, q.state.omega)).collect() });
+            }
+            if let Some(fi) = p.first_impact {
+                impacts_of_hit += u64::from(res.outcome.impacts);
+                if let Some(xm) = p.x_min {
+                    reach.push(r.leading_edge_x - xm);
+                }
+                if let Some(c) = p.crossing {
+                    crossing.push((c.y - r.axis_y).abs());
+                }
+                om.push(fi.omega_out.abs());
+                sp.push(fi.speed_out);
+            }
+            paths.push(p);
+        }
+    }
+    summary.set_wall_time(started.elapsed().as_secs_f64());
+    let hit = summary.particles.hit;
+    let hit_twice = summary.impacts.particles_with_repeat_impacts;
+    let ratio = |a: f64, b: u64| (b > 0).then(|| a / b as f64);
+    let total = fields.total();
+    let metrics = Metrics {
+        particles: summary.particles.injected,
+        hit,
+        hit_twice,
+        second_hit_share: ratio(hit_twice as f64, hit),
+        mean_impacts_per_hit: ratio(impacts_of_hit as f64, hit),
+        upstream_reach_m: Distribution::of(&reach),
+        crossing_abs_y_m: Distribution::of(&crossing),
+        peak_front: field::peak_upstream(&fields, &total, r.station_x),
+        layer: field::layer_width(&fields, r.leading_edge_x, r.axis_y, s.opts.band_half_width * r.length, s.opts.layer_threshold),
+        first_rebound_abs_omega: Distribution::of(&om),
+        first_rebound_speed: Distribution::of(&sp),
+    };
+    let impact_model = scene.bodies.first().map_or_else(|| "none".to_string(), |b| b.model.name().to_string());
+    Case { scene_name: scene.name.clone(), impact_model, summary, metrics, fields, tracks, impact_points, paths }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// Uniform gas at 10 m/s, no body in the way of the grid: particles injected with the gas
+    /// velocity fly straight at U, so n/n∞ = 1 behind the injection line, inside the band it
+    /// covers, and 0 outside it.
+    fn uniform_scene(count: usize) -> Scene {
+        let text = format!(
+            r#"
+[gas]
+density = 1.2
+viscosity = 1.8e-5
+[carrier]
+kind = "uniform"
+velocity = [10.0, 0.0]
+[domain]
+min = [0.0, -0.2]
+max = [1.0, 0.2]
+[[bodies]]
+shape = "circle"
+radius = 0.01
+position = [0.9, 0.15]
+material = "steel"
+[particles]
+density = 2500.0
+diameter = 1e-5
+[[injectors]]
+kind = "line"
+start = [0.01, -0.05]
+end = [0.01, 0.05]
+count = {count}
+velocity = "gas"
+[effects]
+drag = "stokes"
+[integrator]
+method = "dopri5"
+max_step = 1e-3
+[limits]
+max_time = 1.0
+"#
+        );
+        crate::scene::parse(&text, Path::new("uniform.toml")).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn uniform_flow_gives_unit_concentration() {
+        let s = uniform_scene(100);
+        // Cells 0.01 m square over x ∈ [0.2, 0.6], y ∈ [−0.1, 0.1]: the band |y| < 0.05 holds
+        // 10 particle lines per row of cells.
+        let grid = GridSpec { nx: 40, ny: 20, min: crate::state::Point2::new(0.2, -0.1), max: crate::state::Point2::new(0.6, 0.1) };
+        let c = compare(&s, &s, &CompareOptions { grid: Some(grid), ..Default::default() }).unwrap();
+        let f = &c.a.fields;
+        let (mut inside, mut cells) = (0.0, 0);
+        for iy in 0..20 {
+            for ix in 0..40 {
+                let (_, y) = f.centre(ix, iy);
+                let v = f.incident[iy * 40 + ix];
+                if y.abs() < 0.05 {
+                    inside += v;
+                    cells += 1;
+                } else {
+                    assert_eq!(v, 0.0, "cell ({ix}, {iy}) outside the band");
+                }
+                assert_eq!(f.reflected[iy * 40 + ix], 0.0);
+            }
+        }
+        // The block mean is exact up to the collector's sub-sampling at the two ends of the
+        // block (≤ half a cell of 40 per particle): within 2.5 %.
+        let mean = inside / cells as f64;
+        assert!((mean - 1.0).abs() < 0.025, "mean n/n∞ = {mean}");
+        assert_eq!(c.u_in.len(), 1);
+        assert!((c.u_in[0] - 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn different_injection_is_refused_with_what_differs() {
+        let a = uniform_scene(100);
+        let mut b = uniform_scene(100);
+        b.seed = 7;
+        if let Injector::Line { count, .. } = &mut b.injectors[0] {
+            *count = 50;
+        }
+        match compare(&a, &b, &CompareOptions::default()) {
+            Err(CompareError::DifferentInjection(d)) => {
+                assert!(d.iter().any(|m| m.starts_with("seed: 0 in A, 7 in B")), "{d:?}");
+                assert!(d.iter().any(|m| m.starts_with("injectors[0]") && m.contains("100 particles") && m.contains("50 particles")), "{d:?}");
+            }
+            other => panic!("expected DifferentInjection, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn scaling_multiplies_line_counts() {
+        let s = scale_particles(&uniform_scene(100), 3).unwrap();
+        assert_eq!(s.particle_count(), 300);
+        assert!(scale_particles(&s, 0).is_err());
+    }
+}
