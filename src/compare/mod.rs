@@ -148,6 +148,52 @@ pub struct Case {
     pub paths: Vec<ReflectedPath>,
 }
 
+/// The first impact of the same particles in A and B, compared (over particles that hit in
+/// both). When the incident paths are the same (same carrier and effects, spin-free or equal
+/// injection), this isolates the impact models: same input, different output.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct FirstImpactDifference {
+    pub count: usize,
+    /// Mean and max of |ω_A − ω_B| just after the first impact (rad/s).
+    pub mean_abs_domega: Option<f64>,
+    pub max_abs_domega: Option<f64>,
+    /// Mean |ω_A − ω_B| / mean |ω_A| (1).
+    pub relative_domega: Option<f64>,
+    /// Mean and max of |v_A − v_B| just after the first impact (m/s).
+    pub mean_abs_dv: Option<f64>,
+    pub max_abs_dv: Option<f64>,
+}
+
+impl FirstImpactDifference {
+    fn of(a: &[ReflectedPath], b: &[ReflectedPath]) -> Self {
+        let (mut n, mut sw, mut mw, mut swa, mut sv, mut mv) = (0usize, 0.0, 0.0f64, 0.0, 0.0, 0.0f64);
+        for (pa, pb) in a.iter().zip(b) {
+            if let (Some(fa), Some(fb)) = (pa.first_impact, pb.first_impact) {
+                let dw = (fa.omega_out - fb.omega_out).abs();
+                let dv = (fa.vel_out - fb.vel_out).norm();
+                n += 1;
+                sw += dw;
+                mw = mw.max(dw);
+                swa += fa.omega_out.abs();
+                sv += dv;
+                mv = mv.max(dv);
+            }
+        }
+        if n == 0 {
+            return Self::default();
+        }
+        let k = n as f64;
+        Self {
+            count: n,
+            mean_abs_domega: Some(sw / k),
+            max_abs_domega: Some(mw),
+            relative_domega: (swa > 0.0).then(|| sw / swa),
+            mean_abs_dv: Some(sv / k),
+            max_abs_dv: Some(mv),
+        }
+    }
+}
+
 /// The comparison of two scenes.
 #[derive(Clone, Debug)]
 pub struct Comparison {
@@ -164,6 +210,8 @@ pub struct Comparison {
     pub bodies: Vec<Vec<(f64, f64)>>,
     /// The domain of scene A (m).
     pub domain: ((f64, f64), (f64, f64)),
+    /// The same particles' first impacts in A and B.
+    pub first_impact_difference: FirstImpactDifference,
 }
 
 impl Comparison {
@@ -294,7 +342,9 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
     let ca = run_case(&a, &wa, &inits, &pool, &setup);
     let cb = run_case(&b, &wb, &inits, &pool, &setup);
     let bodies = (0..wa.walls.len()).map(|i| wa.walls.body_outline(i, 180).into_iter().map(|p| (p.x, p.y)).collect()).collect();
+    let first_impact_difference = FirstImpactDifference::of(&ca.paths, &cb.paths);
     Ok(Comparison {
+        first_impact_difference,
         a: ca,
         b: cb,
         reference,

@@ -33,6 +33,8 @@ pub struct FirstImpact {
     pub omega_out: f64,
     /// Speed just after the rebound (m/s).
     pub speed_out: f64,
+    /// Velocity just after the rebound (m/s).
+    pub vel_out: crate::state::Vec2,
 }
 
 /// The first crossing of the station after the first impact.
@@ -125,6 +127,7 @@ impl Observer for PathObserver {
                 time: event.time,
                 omega_out: after.omega,
                 speed_out: after.vel.norm(),
+                vel_out: after.vel,
             });
             self.path.x_min = Some(event.centre.x);
             self.side = event.centre.x >= self.station;

@@ -79,7 +79,20 @@ pub fn rows(c: &Comparison) -> Vec<Row> {
     out.push(row("layer_peak", "  band-mean reflected n/n∞ at its peak", "n/n∞", lp(a), lp(b)));
     dist_rows(&mut out, "first_rebound_abs_omega", "|ω| just after the first impact", "rad/s", &a.first_rebound_abs_omega, &b.first_rebound_abs_omega, &["mean", "p90"]);
     dist_rows(&mut out, "first_rebound_speed", "speed just after the first impact", "m/s", &a.first_rebound_speed, &b.first_rebound_speed, &["mean"]);
+    let d = &c.first_impact_difference;
+    let both = |v: Option<f64>| row_cross(v);
+    out.push(Row { key: "first_impact_both".into(), quantity: "particles that hit in both A and B".into(), unit: "particles".into(), ..both(Some(d.count as f64)) });
+    out.push(Row { key: "first_impact_abs_domega_mean".into(), quantity: "same particle, first impact: |ω_A − ω_B| after, mean".into(), unit: "rad/s".into(), ..both(d.mean_abs_domega) });
+    out.push(Row { key: "first_impact_abs_domega_max".into(), quantity: "same particle, first impact: |ω_A − ω_B| after, max".into(), unit: "rad/s".into(), ..both(d.max_abs_domega) });
+    out.push(Row { key: "first_impact_domega_relative".into(), quantity: "same particle, first impact: mean |ω_A − ω_B| / mean |ω_A|".into(), unit: "1".into(), ..both(d.relative_domega) });
+    out.push(Row { key: "first_impact_abs_dv_mean".into(), quantity: "same particle, first impact: |v_A − v_B| after, mean".into(), unit: "m/s".into(), ..both(d.mean_abs_dv) });
+    out.push(Row { key: "first_impact_abs_dv_max".into(), quantity: "same particle, first impact: |v_A − v_B| after, max".into(), unit: "m/s".into(), ..both(d.max_abs_dv) });
     out
+}
+
+/// A row of a quantity that compares A with B (only the A − B column is filled).
+fn row_cross(v: Option<f64>) -> Row {
+    Row { key: String::new(), quantity: String::new(), unit: String::new(), a: None, b: None, a_minus_b: v }
 }
 
 fn fmt(v: Option<f64>) -> String {
