@@ -81,7 +81,7 @@ pub fn rows(c: &Comparison) -> Vec<Row> {
     dist_rows(&mut out, "first_rebound_speed", "speed just after the first impact", "m/s", &a.first_rebound_speed, &b.first_rebound_speed, &["mean"]);
     let d = &c.first_impact_difference;
     let both = |v: Option<f64>| row_cross(v);
-    out.push(Row { key: "first_impact_both".into(), quantity: "particles that hit in both A and B".into(), unit: "particles".into(), ..both(Some(d.count as f64)) });
+    out.push(row("first_impact_both", "particles that hit in both A and B", "particles", Some(d.count as f64), Some(d.count as f64)));
     out.push(Row { key: "first_impact_abs_domega_mean".into(), quantity: "same particle, first impact: |ω_A − ω_B| after, mean".into(), unit: "rad/s".into(), ..both(d.mean_abs_domega) });
     out.push(Row { key: "first_impact_abs_domega_max".into(), quantity: "same particle, first impact: |ω_A − ω_B| after, max".into(), unit: "rad/s".into(), ..both(d.max_abs_domega) });
     out.push(Row { key: "first_impact_domega_relative".into(), quantity: "same particle, first impact: mean |ω_A − ω_B| / mean |ω_A|".into(), unit: "1".into(), ..both(d.relative_domega) });
