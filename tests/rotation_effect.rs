@@ -93,7 +93,11 @@ fn one_particle(model: &str, y0: f64) -> (World, ParticleResult) {
     let inj = format!("kind = \"point\"\nat = [-0.25, {y0}]\ncount = 1\nvelocity = \"gas\"");
     let world = World::build(&s2_scene(model, &inj)).unwrap();
     let init = world.injection.particle(0, &*world.carrier);
-    let spec = CollectSpec { sampling: Some(Sampling::EveryDt(2e-5)), impacts: true, grid: None };
+    let spec = CollectSpec {
+        sampling: Some(Sampling::EveryDt(2e-5)),
+        impacts: true,
+        grid: None,
+    };
     let r = track_one(&world, &init, spec);
     (world, r)
 }
@@ -101,23 +105,50 @@ fn one_particle(model: &str, y0: f64) -> (World, ParticleResult) {
 /// Checks one side; `side` = +1 for the upper half, −1 for the lower.
 fn check_side(side: f64) {
     let (world, spin) = one_particle("tsirkunov", side * 0.5 * R);
-    let first = spin.impacts.first().expect("the particle aimed at y = ±R/2 hits the cylinder");
+    let first = spin
+        .impacts
+        .first()
+        .expect("the particle aimed at y = ±R/2 hits the cylinder");
     // Premise: the impact is on the front, 135°–160° from +x on the particle's side.
     let phi = (side * first.point.y).atan2(first.point.x).to_degrees();
-    assert!((135.0..=160.0).contains(&phi), "impact at polar angle {phi}° (side {side})");
+    assert!(
+        (135.0..=160.0).contains(&phi),
+        "impact at polar angle {phi}° (side {side})"
+    );
     // Spin after the impact: clockwise (ω < 0) on top, counter-clockwise below.
     let omega2 = first.record.omega_out;
-    assert!(side * omega2 < 0.0, "ω after the impact = {omega2} rad/s (side {side})");
+    assert!(
+        side * omega2 < 0.0,
+        "ω after the impact = {omega2} rad/s (side {side})"
+    );
 
     // Magnus force along the outgoing leg: from the impact until the particle reaches x = 0
     // (or hits again).
     let props = spin.init.props;
     let mut checked = 0;
-    for s in spin.samples.iter().filter(|s| s.impacts == 1 && s.state.t > first.time && s.state.pos.x < 0.0) {
+    for s in spin
+        .samples
+        .iter()
+        .filter(|s| s.impacts == 1 && s.state.t > first.time && s.state.pos.x < 0.0)
+    {
         let f = forces_at(&world.effects, &*world.carrier, props, &s.state.to_vec());
-        assert!(side * s.state.omega < 0.0, "spin changed sign at t = {}: ω = {}", s.state.t, s.state.omega);
-        assert!(f.slip.x < 0.0, "the gas is faster than the particle on the outgoing leg (w_x = {})", f.slip.x);
-        assert!(side * f.magnus.y > 0.0, "Magnus F_y = {} N at {:?} (side {side})", f.magnus.y, s.state.pos);
+        assert!(
+            side * s.state.omega < 0.0,
+            "spin changed sign at t = {}: ω = {}",
+            s.state.t,
+            s.state.omega
+        );
+        assert!(
+            f.slip.x < 0.0,
+            "the gas is faster than the particle on the outgoing leg (w_x = {})",
+            f.slip.x
+        );
+        assert!(
+            side * f.magnus.y > 0.0,
+            "Magnus F_y = {} N at {:?} (side {side})",
+            f.magnus.y,
+            s.state.pos
+        );
         checked += 1;
     }
     assert!(checked >= 5, "only {checked} samples on the outgoing leg");
@@ -127,19 +158,39 @@ fn check_side(side: f64) {
     let (_, plain) = one_particle("restitution-no-spin", side * 0.5 * R);
     let p_first = plain.impacts.first().expect("same incident path, same hit");
     assert_eq!(p_first.time, first.time, "incident paths differ");
-    assert!((p_first.vel_out - first.vel_out).norm() < 1e-9, "restitution-no-spin must give the same rebound velocity");
+    assert!(
+        (p_first.vel_out - first.vel_out).norm() < 1e-9,
+        "restitution-no-spin must give the same rebound velocity"
+    );
     assert_eq!(p_first.record.omega_out, 0.0);
     let mut common = 0;
     let mut last_gap = 0.0;
-    for a in spin.samples.iter().filter(|s| s.impacts == 1 && s.state.t > first.time + 1e-4) {
-        if let Some(b) = plain.samples.iter().find(|b| b.state.t == a.state.t && b.impacts == 1) {
+    for a in spin
+        .samples
+        .iter()
+        .filter(|s| s.impacts == 1 && s.state.t > first.time + 1e-4)
+    {
+        if let Some(b) = plain
+            .samples
+            .iter()
+            .find(|b| b.state.t == a.state.t && b.impacts == 1)
+        {
             let gap = side * (a.state.pos.y - b.state.pos.y);
-            assert!(gap > 0.0, "at t = {} the spinning particle is not further from the axis: y = {} vs {}", a.state.t, a.state.pos.y, b.state.pos.y);
+            assert!(
+                gap > 0.0,
+                "at t = {} the spinning particle is not further from the axis: y = {} vs {}",
+                a.state.t,
+                a.state.pos.y,
+                b.state.pos.y
+            );
             common += 1;
             last_gap = gap;
         }
     }
-    assert!(common >= 5, "only {common} common sample times after the impact");
+    assert!(
+        common >= 5,
+        "only {common} common sample times after the impact"
+    );
     // The Magnus push is not marginal: at the last common time the paths are R/10 apart.
     assert!(last_gap > 0.1 * R, "paths only {last_gap} m apart");
 }
@@ -158,8 +209,19 @@ fn lower_half_spins_counter_clockwise_and_is_pushed_down() {
 fn compare_of_a_scene_with_itself_has_no_differences() {
     let inj = "kind = \"line\"\nstart = [-0.25, -0.075]\nend = [-0.25, 0.075]\ncount = 120\nvelocity = \"gas\"";
     let s = s2_scene("tsirkunov", inj);
-    let c = compare(&s, &s, &CompareOptions { threads: 2, ..Default::default() }).unwrap();
-    assert!(c.a.metrics.hit > 0, "some particles must hit, or the test shows nothing");
+    let c = compare(
+        &s,
+        &s,
+        &CompareOptions {
+            threads: 2,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        c.a.metrics.hit > 0,
+        "some particles must hit, or the test shows nothing"
+    );
     assert!(c.a.fields.reflected.iter().any(|v| *v > 0.0));
     let (di, dr, dt) = c.difference();
     for d in [&di, &dr, &dt] {

@@ -28,16 +28,25 @@ pub struct CompareArgs {
 }
 
 fn stem(p: &Path) -> String {
-    p.file_stem().map_or_else(|| "scene".into(), |s| s.to_string_lossy().into_owned())
+    p.file_stem()
+        .map_or_else(|| "scene".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// Run `ricochet compare`.
 pub fn run(args: &CompareArgs) -> CliResult {
     let a = scene::load(&args.a)?;
     let b = scene::load(&args.b)?;
-    let dir = args.output_dir.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}-{}", stem(&args.a), stem(&args.b))));
-    let threads = args.threads.map_or_else(rayon::current_num_threads, |t| t as usize);
-    let opts = CompareOptions { threads, particles_scale: args.particles_scale, ..Default::default() };
+    let dir = args.output_dir.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("compare-{}-{}", stem(&args.a), stem(&args.b)))
+    });
+    let threads = args
+        .threads
+        .map_or_else(rayon::current_num_threads, |t| t as usize);
+    let opts = CompareOptions {
+        threads,
+        particles_scale: args.particles_scale,
+        ..Default::default()
+    };
     let c = compare(&a, &b, &opts)?;
     let (written, notes) = output::write_all(&c, &dir)?;
     if !args.quiet {

@@ -41,7 +41,11 @@ pub struct Fields {
 impl Fields {
     pub fn new(grid: GridSpec) -> Self {
         let n = grid.nx * grid.ny;
-        Self { grid, incident: vec![0.0; n], reflected: vec![0.0; n] }
+        Self {
+            grid,
+            incident: vec![0.0; n],
+            reflected: vec![0.0; n],
+        }
     }
 
     /// Cell area A (m²).
@@ -55,7 +59,11 @@ impl Fields {
         let k = w / self.cell_area();
         for r in residence {
             let c = r.cell as usize;
-            let target = if r.population == 0 { &mut self.incident } else { &mut self.reflected };
+            let target = if r.population == 0 {
+                &mut self.incident
+            } else {
+                &mut self.reflected
+            };
             if let Some(v) = target.get_mut(c) {
                 *v += r.dt * k;
             }
@@ -64,13 +72,20 @@ impl Fields {
 
     /// Incident + reflected.
     pub fn total(&self) -> Vec<f64> {
-        self.incident.iter().zip(&self.reflected).map(|(a, b)| a + b).collect()
+        self.incident
+            .iter()
+            .zip(&self.reflected)
+            .map(|(a, b)| a + b)
+            .collect()
     }
 
     /// Centre of cell (ix, iy) (m).
     pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
         let (dx, dy) = self.grid.spacing();
-        (self.grid.min.x + (ix as f64 + 0.5) * dx, self.grid.min.y + (iy as f64 + 0.5) * dy)
+        (
+            self.grid.min.x + (ix as f64 + 0.5) * dx,
+            self.grid.min.y + (iy as f64 + 0.5) * dy,
+        )
     }
 }
 
@@ -99,15 +114,31 @@ impl Weights {
         let mut per_injector = Vec::with_capacity(injectors.len());
         let mut u_in = Vec::with_capacity(injectors.len());
         for (k, inj) in injectors.iter().enumerate() {
-            let Injector::Line { start, end, count: n, .. } = inj else {
+            let Injector::Line {
+                start,
+                end,
+                count: n,
+                ..
+            } = inj
+            else {
                 return Err(format!(
                     "injectors[{k}] is a {} injector: the concentration n/n∞ is defined for line injectors only (the flux through the line sets n∞)",
-                    if matches!(inj, Injector::Point { .. }) { "point" } else { "csv" }
+                    if matches!(inj, Injector::Point { .. }) {
+                        "point"
+                    } else {
+                        "csv"
+                    }
                 ));
             };
-            let u = if count[k] > 0 { sum[k] / count[k] as f64 } else { 0.0 };
+            let u = if count[k] > 0 {
+                sum[k] / count[k] as f64
+            } else {
+                0.0
+            };
             if !(u > 0.0 && u.is_finite()) {
-                return Err(format!("injectors[{k}]: the particles do not move across the line (mean normal speed {u} m/s), so n∞ is undefined"));
+                return Err(format!(
+                    "injectors[{k}]: the particles do not move across the line (mean normal speed {u} m/s), so n∞ is undefined"
+                ));
             }
             per_injector.push(u * (end - start).norm() / *n as f64);
             u_in.push(u);
@@ -162,17 +193,36 @@ pub struct Layer {
 /// the first column whose mean is below `threshold` × peak; interpolate linearly between the
 /// two column centres for the x where the mean equals the threshold. Width = `x_le` − that x.
 /// `None` when no reflected particle is in the band upstream of the body.
-pub fn layer_width(f: &Fields, x_le: f64, y_axis: f64, half_band: f64, threshold: f64) -> Option<Layer> {
+pub fn layer_width(
+    f: &Fields,
+    x_le: f64,
+    y_axis: f64,
+    half_band: f64,
+    threshold: f64,
+) -> Option<Layer> {
     let g = f.grid;
-    let rows: Vec<usize> = (0..g.ny).filter(|&iy| (f.centre(0, iy).1 - y_axis).abs() <= half_band).collect();
+    let rows: Vec<usize> = (0..g.ny)
+        .filter(|&iy| (f.centre(0, iy).1 - y_axis).abs() <= half_band)
+        .collect();
     if rows.is_empty() {
         return None;
     }
     let cols: Vec<(f64, f64)> = (0..g.nx)
-        .map(|ix| (f.centre(ix, 0).0, rows.iter().map(|&iy| f.reflected[iy * g.nx + ix]).sum::<f64>() / rows.len() as f64))
+        .map(|ix| {
+            (
+                f.centre(ix, 0).0,
+                rows.iter()
+                    .map(|&iy| f.reflected[iy * g.nx + ix])
+                    .sum::<f64>()
+                    / rows.len() as f64,
+            )
+        })
         .take_while(|&(x, _)| x < x_le)
         .collect();
-    let (ipk, &(peak_x, peak)) = cols.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1))?;
+    let (ipk, &(peak_x, peak)) = cols
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.1.total_cmp(&b.1.1))?;
     if peak <= 0.0 {
         return None;
     }
@@ -182,10 +232,20 @@ pub fn layer_width(f: &Fields, x_le: f64, y_axis: f64, half_band: f64, threshold
         if c0 < thr {
             let (x1, c1) = cols[i + 1];
             let x = x0 + (thr - c0) / (c1 - c0) * (x1 - x0);
-            return Some(Layer { width: x_le - x, peak, peak_x, reaches_grid_edge: false });
+            return Some(Layer {
+                width: x_le - x,
+                peak,
+                peak_x,
+                reaches_grid_edge: false,
+            });
         }
     }
-    Some(Layer { width: x_le - g.min.x, peak, peak_x, reaches_grid_edge: true })
+    Some(Layer {
+        width: x_le - g.min.x,
+        peak,
+        peak_x,
+        reaches_grid_edge: true,
+    })
 }
 
 #[cfg(test)]
@@ -194,7 +254,12 @@ mod tests {
     use crate::state::Point2;
 
     fn grid() -> GridSpec {
-        GridSpec { nx: 10, ny: 4, min: Point2::new(-1.0, -0.2), max: Point2::new(0.0, 0.2) }
+        GridSpec {
+            nx: 10,
+            ny: 4,
+            min: Point2::new(-1.0, -0.2),
+            max: Point2::new(0.0, 0.2),
+        }
     }
 
     #[test]

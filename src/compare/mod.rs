@@ -75,7 +75,14 @@ pub struct CompareOptions {
 
 impl Default for CompareOptions {
     fn default() -> Self {
-        Self { threads: 1, particles_scale: 1, grid: None, max_trajectories: 160, band_half_width: 0.25, layer_threshold: 0.05 }
+        Self {
+            threads: 1,
+            particles_scale: 1,
+            grid: None,
+            max_trajectories: 160,
+            band_half_width: 0.25,
+            layer_threshold: 0.05,
+        }
     }
 }
 
@@ -166,7 +173,8 @@ pub struct FirstImpactDifference {
 
 impl FirstImpactDifference {
     fn of(a: &[ReflectedPath], b: &[ReflectedPath]) -> Self {
-        let (mut n, mut sw, mut mw, mut swa, mut sv, mut mv) = (0usize, 0.0, 0.0f64, 0.0, 0.0, 0.0f64);
+        let (mut n, mut sw, mut mw, mut swa, mut sv, mut mv) =
+            (0usize, 0.0, 0.0f64, 0.0, 0.0, 0.0f64);
         for (pa, pb) in a.iter().zip(b) {
             if let (Some(fa), Some(fb)) = (pa.first_impact, pb.first_impact) {
                 let dw = (fa.omega_out - fb.omega_out).abs();
@@ -212,6 +220,9 @@ pub struct Comparison {
     pub domain: ((f64, f64), (f64, f64)),
     /// The same particles' first impacts in A and B.
     pub first_impact_difference: FirstImpactDifference,
+    /// The scene files' texts and paths (A, B), for provenance.
+    pub scene_text: (String, String),
+    pub scene_paths: (String, String),
 }
 
 impl Comparison {
@@ -235,7 +246,9 @@ impl Comparison {
 /// CSV injectors cannot be scaled (`k` must then be 1).
 pub fn scale_particles(scene: &Scene, k: u32) -> Result<Scene, CompareError> {
     if k == 0 {
-        return Err(CompareError::Setup("--particles-scale must be at least 1".into()));
+        return Err(CompareError::Setup(
+            "--particles-scale must be at least 1".into(),
+        ));
     }
     let mut s = scene.clone();
     if k == 1 {
@@ -244,7 +257,11 @@ pub fn scale_particles(scene: &Scene, k: u32) -> Result<Scene, CompareError> {
     for (i, inj) in s.injectors.iter_mut().enumerate() {
         match inj {
             Injector::Line { count, .. } | Injector::Point { count, .. } => {
-                *count = count.checked_mul(k as usize).ok_or_else(|| CompareError::Setup(format!("injectors[{i}]: {count} × {k} particles is too many")))?;
+                *count = count.checked_mul(k as usize).ok_or_else(|| {
+                    CompareError::Setup(format!(
+                        "injectors[{i}]: {count} × {k} particles is too many"
+                    ))
+                })?;
             }
             Injector::Csv { path, .. } => {
                 return Err(CompareError::Setup(format!(
@@ -267,28 +284,48 @@ pub fn injection_differences(a: &Scene, wa: &World, b: &Scene, wb: &World) -> Ve
         out.push(format!("seed: {} in A, {} in B", a.seed, b.seed));
     }
     if a.injectors.len() != b.injectors.len() {
-        out.push(format!("injectors: {} in A, {} in B", a.injectors.len(), b.injectors.len()));
+        out.push(format!(
+            "injectors: {} in A, {} in B",
+            a.injectors.len(),
+            b.injectors.len()
+        ));
     } else {
         for (k, (ia, ib)) in a.injectors.iter().zip(&b.injectors).enumerate() {
             if ia != ib {
-                out.push(format!("injectors[{k}]: {} in A, {} in B", describe_injector(ia), describe_injector(ib)));
+                out.push(format!(
+                    "injectors[{k}]: {} in A, {} in B",
+                    describe_injector(ia),
+                    describe_injector(ib)
+                ));
             }
         }
     }
     let (pa, pb) = (&a.particles, &b.particles);
     if pa.density != pb.density {
-        out.push(format!("particles.density: {} in A, {} in B (kg/m³)", pa.density, pb.density));
+        out.push(format!(
+            "particles.density: {} in A, {} in B (kg/m³)",
+            pa.density, pb.density
+        ));
     }
     if pa.diameter != pb.diameter {
-        out.push(format!("particles.diameter: {:?} in A, {:?} in B", pa.diameter, pb.diameter));
+        out.push(format!(
+            "particles.diameter: {:?} in A, {:?} in B",
+            pa.diameter, pb.diameter
+        ));
     }
     if pa.initial_spin != pb.initial_spin {
-        out.push(format!("particles.initial_spin: {} in A, {} in B (rad/s)", pa.initial_spin, pb.initial_spin));
+        out.push(format!(
+            "particles.initial_spin: {} in A, {} in B (rad/s)",
+            pa.initial_spin, pb.initial_spin
+        ));
     }
     if out.is_empty() {
         let n = wa.injection.len();
         for id in 0..n {
-            let (ia, ib) = (wa.injection.particle(id, &*wa.carrier), wb.injection.particle(id, &*wb.carrier));
+            let (ia, ib) = (
+                wa.injection.particle(id, &*wa.carrier),
+                wb.injection.particle(id, &*wb.carrier),
+            );
             if ia != ib {
                 out.push(format!(
                     "particle {id} starts at {:?} with velocity {:?} m/s in A, at {:?} with {:?} m/s in B (an injector with velocity = \"gas\" takes each scene's carrier: the carriers differ at the injection points)",
@@ -306,10 +343,26 @@ pub fn injection_differences(a: &Scene, wa: &World, b: &Scene, wb: &World) -> Ve
 
 fn describe_injector(i: &Injector) -> String {
     match i {
-        Injector::Line { start, end, count, spacing, velocity } => {
-            format!("line from ({}, {}) to ({}, {}), {count} particles, {spacing:?} spacing, velocity {velocity:?}", start.x, start.y, end.x, end.y)
+        Injector::Line {
+            start,
+            end,
+            count,
+            spacing,
+            velocity,
+        } => {
+            format!(
+                "line from ({}, {}) to ({}, {}), {count} particles, {spacing:?} spacing, velocity {velocity:?}",
+                start.x, start.y, end.x, end.y
+            )
         }
-        Injector::Point { at, count, velocity } => format!("point at ({}, {}), {count} particles, velocity {velocity:?}", at.x, at.y),
+        Injector::Point {
+            at,
+            count,
+            velocity,
+        } => format!(
+            "point at ({}, {}), {count} particles, velocity {velocity:?}",
+            at.x, at.y
+        ),
         Injector::Csv { path, rows } => format!("CSV {} with {} rows", path.display(), rows.len()),
     }
 }
@@ -328,22 +381,50 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
     let reference = reference_of(&wa, &a)?;
     let grid = opts.grid.unwrap_or_else(|| default_grid(&a));
     if !(grid.nx > 0 && grid.ny > 0 && grid.max.x > grid.min.x && grid.max.y > grid.min.y) {
-        return Err(CompareError::Setup(format!("concentration grid {grid:?} is empty")));
+        return Err(CompareError::Setup(format!(
+            "concentration grid {grid:?} is empty"
+        )));
     }
     let n = wa.injection.len();
-    let inits: Vec<ParticleInit> = (0..n).map(|id| wa.injection.particle(id, &*wa.carrier)).collect();
+    let inits: Vec<ParticleInit> = (0..n)
+        .map(|id| wa.injection.particle(id, &*wa.carrier))
+        .collect();
     let weights = Weights::new(&a.injectors, &inits).map_err(CompareError::Setup)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.max(1))
         .build()
-        .map_err(|e| CompareError::Setup(format!("could not start {} worker threads: {e}", opts.threads)))?;
+        .map_err(|e| {
+            CompareError::Setup(format!(
+                "could not start {} worker threads: {e}",
+                opts.threads
+            ))
+        })?;
     let stride = n.div_ceil(opts.max_trajectories.max(1) as u64).max(1);
-    let setup = CaseSetup { grid, reference, weights: &weights, stride, opts };
+    let setup = CaseSetup {
+        grid,
+        reference,
+        weights: &weights,
+        stride,
+        opts,
+    };
     let ca = run_case(&a, &wa, &inits, &pool, &setup);
     let cb = run_case(&b, &wb, &inits, &pool, &setup);
-    let bodies = (0..wa.walls.len()).map(|i| wa.walls.body_outline(i, 180).into_iter().map(|p| (p.x, p.y)).collect()).collect();
+    let bodies = (0..wa.walls.len())
+        .map(|i| {
+            wa.walls
+                .body_outline(i, 180)
+                .into_iter()
+                .map(|p| (p.x, p.y))
+                .collect()
+        })
+        .collect();
     let first_impact_difference = FirstImpactDifference::of(&ca.paths, &cb.paths);
     Ok(Comparison {
+        scene_text: (a.source.text.clone(), b.source.text.clone()),
+        scene_paths: (
+            a.source.path.display().to_string(),
+            b.source.path.display().to_string(),
+        ),
         first_impact_difference,
         a: ca,
         b: cb,
@@ -353,7 +434,10 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
         particles: n,
         particles_scale: opts.particles_scale,
         bodies,
-        domain: ((wa.domain.min.x, wa.domain.min.y), (wa.domain.max.x, wa.domain.max.y)),
+        domain: (
+            (wa.domain.min.x, wa.domain.min.y),
+            (wa.domain.max.x, wa.domain.max.y),
+        ),
     })
 }
 
@@ -363,21 +447,39 @@ fn reference_of(world: &World, scene: &Scene) -> Result<Reference, CompareError>
     })?;
     let (lo, hi) = (body.aabb.mins, body.aabb.maxs);
     let length = 0.5 * (hi.y - lo.y);
-    if !(length > 0.0) {
-        return Err(CompareError::Setup(format!("{}: body 0 has no height: cannot take R from it", scene.source.path.display())));
+    if length.is_nan() || length <= 0.0 {
+        return Err(CompareError::Setup(format!(
+            "{}: body 0 has no height: cannot take R from it",
+            scene.source.path.display()
+        )));
     }
-    Ok(Reference { leading_edge_x: lo.x, length, axis_y: 0.5 * (lo.y + hi.y), station_x: 0.5 * (lo.x + hi.x) })
+    Ok(Reference {
+        leading_edge_x: lo.x,
+        length,
+        axis_y: 0.5 * (lo.y + hi.y),
+        station_x: 0.5 * (lo.x + hi.x),
+    })
 }
 
 fn default_grid(scene: &Scene) -> GridSpec {
     if let Some(c) = &scene.output.concentration {
-        return GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max };
+        return GridSpec {
+            nx: c.nx,
+            ny: c.ny,
+            min: c.min,
+            max: c.max,
+        };
     }
     let d = scene.domain;
     let nx = 240;
     let dx = (d.max.x - d.min.x) / nx as f64;
     let ny = (((d.max.y - d.min.y) / dx).round() as usize).max(1);
-    GridSpec { nx, ny, min: d.min, max: d.max }
+    GridSpec {
+        nx,
+        ny,
+        min: d.min,
+        max: d.max,
+    }
 }
 
 struct CaseSetup<'a> {
@@ -414,7 +516,12 @@ impl Observer for Both {
 }
 
 /// Track one particle with the collector (spec) and the path metrics (station x).
-pub fn track_with_path(world: &World, init: &ParticleInit, spec: CollectSpec, station_x: f64) -> (ParticleResult, ReflectedPath) {
+pub fn track_with_path(
+    world: &World,
+    init: &ParticleInit,
+    spec: CollectSpec,
+    station_x: f64,
+) -> (ParticleResult, ReflectedPath) {
     struct Visit<'a> {
         world: &'a World,
         init: &'a ParticleInit,
@@ -424,36 +531,66 @@ pub fn track_with_path(world: &World, init: &ParticleInit, spec: CollectSpec, st
     impl DynamicsVisitor for Visit<'_> {
         type Output = (ParticleResult, ReflectedPath);
         fn visit<R: Rhs>(self, rhs: &R) -> Self::Output {
-            let mut obs = Both { collector: Collector::new(self.spec), path: PathObserver::new(self.station_x) };
+            let mut obs = Both {
+                collector: Collector::new(self.spec),
+                path: PathObserver::new(self.station_x),
+            };
             let outcome = track_particle(self.world, rhs, self.init, &mut obs);
             (obs.collector.finish(outcome), obs.path.finish())
         }
     }
-    with_dynamics(&world.effects, &*world.carrier, init.props, Visit { world, init, spec, station_x })
+    with_dynamics(
+        &world.effects,
+        &*world.carrier,
+        init.props,
+        Visit {
+            world,
+            init,
+            spec,
+            station_x,
+        },
+    )
 }
 
 const CHUNK: usize = 512;
 const MAX_IMPACT_POINTS: usize = 200_000;
 
-fn run_case(scene: &Scene, world: &World, inits: &[ParticleInit], pool: &rayon::ThreadPool, s: &CaseSetup<'_>) -> Case {
+fn run_case(
+    scene: &Scene,
+    world: &World,
+    inits: &[ParticleInit],
+    pool: &rayon::ThreadPool,
+    s: &CaseSetup<'_>,
+) -> Case {
     let started = std::time::Instant::now();
     let r = s.reference;
     // Pictures: sample every 1/20 of the time the free stream takes to cross R.
-    let u_ref = s.weights.u_in.iter().copied().fold(0.0, f64::max).max(1e-12);
+    let u_ref = s
+        .weights
+        .u_in
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(1e-12);
     let picture_dt = r.length / (20.0 * u_ref);
     let mut summary = Summary::new(&scene.name, inits.len() as u64, s.opts.threads);
     let mut fields = Fields::new(s.grid);
     let mut tracks = Vec::new();
     let mut impact_points = Vec::new();
     let mut paths = Vec::with_capacity(inits.len());
-    let (mut impacts_of_hit, mut reach, mut crossing, mut om, mut sp) = (0u64, Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut impacts_of_hit, mut reach, mut crossing, mut om, mut sp) =
+        (0u64, Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for chunk in inits.chunks(CHUNK) {
         let results: Vec<(ParticleResult, ReflectedPath)> = pool.install(|| {
             chunk
                 .par_iter()
                 .map(|init| {
                     let keep = init.id % s.stride == 0;
-                    let spec = CollectSpec { sampling: keep.then_some(Sampling::EveryDt(picture_dt)), impacts: true, grid: Some(s.grid) };
+                    let spec = CollectSpec {
+                        sampling: keep.then_some(Sampling::EveryDt(picture_dt)),
+                        impacts: true,
+                        grid: Some(s.grid),
+                    };
                     track_with_path(world, init, spec, r.station_x)
                 })
                 .collect()
@@ -467,7 +604,14 @@ fn run_case(scene: &Scene, world: &World, inits: &[ParticleInit], pool: &rayon::
                 }
             }
             if !res.samples.is_empty() {
-                tracks.push(Track { id: res.init.id, points: res.samples.iter().map(|q| (q.state.pos.x, q.state.pos.y, q.state.omega)).collect() });
+                tracks.push(Track {
+                    id: res.init.id,
+                    points: res
+                        .samples
+                        .iter()
+                        .map(|q| (q.state.pos.x, q.state.pos.y, q.state.omega))
+                        .collect(),
+                });
             }
             if let Some(fi) = p.first_impact {
                 impacts_of_hit += u64::from(res.outcome.impacts);
@@ -497,12 +641,30 @@ fn run_case(scene: &Scene, world: &World, inits: &[ParticleInit], pool: &rayon::
         upstream_reach_m: Distribution::of(&reach),
         crossing_abs_y_m: Distribution::of(&crossing),
         peak_front: field::peak_upstream(&fields, &total, r.station_x),
-        layer: field::layer_width(&fields, r.leading_edge_x, r.axis_y, s.opts.band_half_width * r.length, s.opts.layer_threshold),
+        layer: field::layer_width(
+            &fields,
+            r.leading_edge_x,
+            r.axis_y,
+            s.opts.band_half_width * r.length,
+            s.opts.layer_threshold,
+        ),
         first_rebound_abs_omega: Distribution::of(&om),
         first_rebound_speed: Distribution::of(&sp),
     };
-    let impact_model = scene.bodies.first().map_or_else(|| "none".to_string(), |b| b.model.name().to_string());
-    Case { scene_name: scene.name.clone(), impact_model, summary, metrics, fields, tracks, impact_points, paths }
+    let impact_model = scene
+        .bodies
+        .first()
+        .map_or_else(|| "none".to_string(), |b| b.model.name().to_string());
+    Case {
+        scene_name: scene.name.clone(),
+        impact_model,
+        summary,
+        metrics,
+        fields,
+        tracks,
+        impact_points,
+        paths,
+    }
 }
 
 #[cfg(test)]
@@ -556,8 +718,21 @@ max_time = 1.0
         let s = uniform_scene(100);
         // Cells 0.01 m square over x ∈ [0.2, 0.6], y ∈ [−0.1, 0.1]: the band |y| < 0.05 holds
         // 10 particle lines per row of cells.
-        let grid = GridSpec { nx: 40, ny: 20, min: crate::state::Point2::new(0.2, -0.1), max: crate::state::Point2::new(0.6, 0.1) };
-        let c = compare(&s, &s, &CompareOptions { grid: Some(grid), ..Default::default() }).unwrap();
+        let grid = GridSpec {
+            nx: 40,
+            ny: 20,
+            min: crate::state::Point2::new(0.2, -0.1),
+            max: crate::state::Point2::new(0.6, 0.1),
+        };
+        let c = compare(
+            &s,
+            &s,
+            &CompareOptions {
+                grid: Some(grid),
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let f = &c.a.fields;
         let (mut inside, mut cells) = (0.0, 0);
         for iy in 0..20 {
@@ -591,8 +766,16 @@ max_time = 1.0
         }
         match compare(&a, &b, &CompareOptions::default()) {
             Err(CompareError::DifferentInjection(d)) => {
-                assert!(d.iter().any(|m| m.starts_with("seed: 0 in A, 7 in B")), "{d:?}");
-                assert!(d.iter().any(|m| m.starts_with("injectors[0]") && m.contains("100 particles") && m.contains("50 particles")), "{d:?}");
+                assert!(
+                    d.iter().any(|m| m.starts_with("seed: 0 in A, 7 in B")),
+                    "{d:?}"
+                );
+                assert!(
+                    d.iter().any(|m| m.starts_with("injectors[0]")
+                        && m.contains("100 particles")
+                        && m.contains("50 particles")),
+                    "{d:?}"
+                );
             }
             other => panic!("expected DifferentInjection, got {other:?}"),
         }

@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use super::draw::{HeatFigure, Scale, draw_overlay, spin_picture};
 use super::{CompareError, Comparison, table};
 use crate::record::collect::GridSpec;
+use crate::record::vtkhdf::{ImageGrid, Provenance, write_image_data};
 
-/// What became of the field file.
+/// What became of the field file (`NotAvailable` is for builds without an HDF5 writer).
 #[derive(Clone, Debug, PartialEq)]
 pub enum FieldsOutput {
     Written(PathBuf),
@@ -16,29 +17,57 @@ pub enum FieldsOutput {
 }
 
 /// Write cell-centred fields `arrays` (name, values in `iy * nx + ix` order) on `grid` to a
-/// VTKHDF ImageData file at `path` (PointData at the cell centres, `shared/spec/hdf5-output.md`).
-///
-/// This build has no VTKHDF ImageData writer (`record::vtkhdf` is being written elsewhere):
-/// nothing is written and the note says so. Connect it here.
-pub fn write_fields(path: &Path, grid: &GridSpec, arrays: &[(&str, &[f64])]) -> Result<FieldsOutput, CompareError> {
+/// VTKHDF 1.0 ImageData file at `path` with [`crate::record::vtkhdf::write_image_data`]: one
+/// ImageData node per grid cell, at the cell centre (origin = centre of cell (0, 0), spacing =
+/// cell size), every array a scalar `PointData` array (`shared/spec/hdf5-output.md`).
+pub fn write_fields(
+    path: &Path,
+    grid: &GridSpec,
+    arrays: &[(&str, &[f64])],
+    provenance: &Provenance,
+) -> Result<FieldsOutput, CompareError> {
     let n = grid.nx * grid.ny;
     if let Some((name, a)) = arrays.iter().find(|(_, a)| a.len() != n) {
-        return Err(CompareError::File { path: path.display().to_string(), message: format!("field {name} has {} values, the grid {n}", a.len()) });
+        return Err(CompareError::File {
+            path: path.display().to_string(),
+            message: format!("field {name} has {} values, the grid {n}", a.len()),
+        });
     }
-    Ok(FieldsOutput::NotAvailable(format!(
-        "{}: not written: the VTKHDF ImageData writer (record::vtkhdf) is not available in this build",
-        path.display()
-    )))
+    let (dx, dy) = grid.spacing();
+    let image = ImageGrid::planar(
+        grid.min.x + 0.5 * dx,
+        grid.min.y + 0.5 * dy,
+        dx,
+        dy,
+        grid.nx,
+        grid.ny,
+    );
+    let point_arrays: Vec<(&str, usize, &[f64])> =
+        arrays.iter().map(|&(name, v)| (name, 1, v)).collect();
+    let written = write_image_data(path, &image, &point_arrays, provenance).map_err(|e| {
+        CompareError::File {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    })?;
+    Ok(FieldsOutput::Written(written))
 }
 
 fn io_err(path: &Path) -> impl Fn(String) -> CompareError + '_ {
-    move |message| CompareError::File { path: path.display().to_string(), message }
+    move |message| CompareError::File {
+        path: path.display().to_string(),
+        message,
+    }
 }
+
+/// (kind, path) of the files written, and notes about what was not written.
+pub type Written = (Vec<(String, PathBuf)>, Vec<String>);
 
 /// Write the table, the fields and the pictures into `dir` (created if missing). Returns
 /// (kind, path) of what was written, and notes about what was not.
-pub fn write_all(c: &Comparison, dir: &Path) -> Result<(Vec<(String, PathBuf)>, Vec<String>), CompareError> {
-    std::fs::create_dir_all(dir).map_err(|e| io_err(dir)(format!("cannot create the output directory: {e}")))?;
+pub fn write_all(c: &Comparison, dir: &Path) -> Result<Written, CompareError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| io_err(dir)(format!("cannot create the output directory: {e}")))?;
     let mut written = Vec::new();
     let mut notes = Vec::new();
     let put = |name: &str, bytes: &[u8]| -> Result<PathBuf, CompareError> {
@@ -48,7 +77,8 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<(Vec<(String, PathBuf)>, 
     };
     let p = put("comparison.csv", table::csv(c).as_bytes())?;
     written.push(("table_csv".to_string(), p));
-    let json = serde_json::to_string_pretty(&table::json(c)).map_err(|e| io_err(dir)(e.to_string()))?;
+    let json =
+        serde_json::to_string_pretty(&table::json(c)).map_err(|e| io_err(dir)(e.to_string()))?;
     let p = put("comparison.json", json.as_bytes())?;
     written.push(("table_json".to_string(), p));
 
@@ -66,19 +96,41 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<(Vec<(String, PathBuf)>, 
         ("reflected_a_minus_b", &dr),
         ("total_a_minus_b", &dt),
     ];
-    match write_fields(&dir.join("concentration.hdf"), &c.grid, &arrays)? {
+    let mut prov = Provenance::now(c.scene_text.0.clone(), Provenance::this_command_line());
+    prov.extra.push(("scene_b".into(), c.scene_text.1.clone()));
+    prov.extra.push((
+        "scene_paths".into(),
+        format!("A = {}, B = {}", c.scene_paths.0, c.scene_paths.1),
+    ));
+    prov.extra.push((
+        "normalisation".into(),
+        format!("n/n_inf = sum(dt) * U_in * L / (N * A), U_in per injector = mean normal injection speed = {:?} m/s; suffix _a: scene A, _b: scene B, _a_minus_b: A - B", c.u_in),
+    ));
+    match write_fields(&dir.join("concentration.hdf"), &c.grid, &arrays, &prov)? {
         FieldsOutput::Written(p) => written.push(("concentration".to_string(), p)),
         FieldsOutput::NotAvailable(note) => notes.push(note),
     }
 
     // Heat maps: one log scale for A and B (3 decades below the larger maximum).
     let vmax = ta.iter().chain(&tb).copied().fold(0.0, f64::max);
-    let log = Scale::Log { min: (vmax * 1e-3).max(1e-12), max: vmax.max(1e-9) };
+    let log = Scale::Log {
+        min: (vmax * 1e-3).max(1e-12),
+        max: vmax.max(1e-9),
+    };
     for (case, tot, tag) in [(&c.a, &ta, "a"), (&c.b, &tb, "b")] {
         let fig = HeatFigure {
-            title: format!("{} ({}): particle concentration, {} particles", case.scene_name, case.impact_model, c.particles),
+            title: format!(
+                "{} ({}): particle concentration, {} particles",
+                case.scene_name, case.impact_model, c.particles
+            ),
             grid: c.grid,
-            panels: vec![("reflected (after ≥ 1 impact)".into(), &case.fields.reflected), ("total".into(), tot)],
+            panels: vec![
+                (
+                    "reflected (after ≥ 1 impact)".into(),
+                    &case.fields.reflected,
+                ),
+                ("total".into(), tot),
+            ],
             bodies: &c.bodies,
             scale: log,
             bar_label: "n/n∞ (log)".into(),
@@ -92,7 +144,10 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<(Vec<(String, PathBuf)>, 
     let fig = HeatFigure {
         title: format!("A − B: {} minus {}", c.a.scene_name, c.b.scene_name),
         grid: c.grid,
-        panels: vec![("reflected, A − B".into(), &dr), ("total, A − B".into(), &dt)],
+        panels: vec![
+            ("reflected, A − B".into(), &dr),
+            ("total, A − B".into(), &dt),
+        ],
         bodies: &c.bodies,
         scale: Scale::Diverging { lim },
         bar_label: format!("Δ n/n∞ (clipped ±{lim:.2})"),
@@ -117,7 +172,12 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<(Vec<(String, PathBuf)>, 
 
 /// 99th percentile of |v| over the non-zero values of both arrays (1 if all are zero).
 fn clip_limit(a: &[f64], b: &[f64]) -> f64 {
-    let mut v: Vec<f64> = a.iter().chain(b).map(|x| x.abs()).filter(|x| *x > 0.0 && x.is_finite()).collect();
+    let mut v: Vec<f64> = a
+        .iter()
+        .chain(b)
+        .map(|x| x.abs())
+        .filter(|x| *x > 0.0 && x.is_finite())
+        .collect();
     if v.is_empty() {
         return 1.0;
     }

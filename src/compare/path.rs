@@ -11,10 +11,10 @@
 //! crosses once (station) between neighbouring samples: with [`SAMPLES`] = 8 samples per step
 //! and steps of at most 0.4 R of travel in the shipped scenes, that is a gap of 0.05 R.
 
-use crate::state::Point2;
-use crate::track::{Fate, ImpactEvent, Observer, Segment};
 use crate::inject::ParticleInit;
 use crate::state::ParticleState;
+use crate::state::Point2;
+use crate::track::{Fate, ImpactEvent, Observer, Segment};
 
 /// Samples of x(θ) per integration step (plus the start).
 pub const SAMPLES: usize = 8;
@@ -69,7 +69,11 @@ pub struct PathObserver {
 impl PathObserver {
     /// An observer for the crossing station x = `station` (m).
     pub fn new(station: f64) -> Self {
-        Self { station, path: ReflectedPath::default(), side: false }
+        Self {
+            station,
+            path: ReflectedPath::default(),
+            side: false,
+        }
     }
 
     /// The metrics of the particle just tracked.
@@ -95,7 +99,11 @@ impl Observer for PathObserver {
             *v = x(te * k as f64 / SAMPLES as f64);
         }
         // Smallest x over the segment.
-        let (kmin, &xmin_sample) = xs.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).expect("SAMPLES + 1 > 0 samples");
+        let (kmin, &xmin_sample) = xs
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .expect("SAMPLES + 1 > 0 samples");
         let lo = te * kmin.saturating_sub(1) as f64 / SAMPLES as f64;
         let hi = te * (kmin + 1).min(SAMPLES) as f64 / SAMPLES as f64;
         let (_, xmin_refined) = golden_min(x, lo, hi);
@@ -103,16 +111,15 @@ impl Observer for PathObserver {
         self.path.x_min = Some(self.path.x_min.map_or(m, |v| v.min(m)));
         // First crossing of the station.
         if self.path.crossing.is_none() {
-            for k in 1..=SAMPLES {
-                if (xs[k] >= self.station) != self.side {
-                    let a = te * (k - 1) as f64 / SAMPLES as f64;
-                    let b = te * k as f64 / SAMPLES as f64;
-                    let side0 = self.side;
-                    let station = self.station;
-                    let th = bisect_side(|th| (x(th) >= station) != side0, a, b);
-                    self.path.crossing = Some(Crossing { t: step.time_at(th), y: step.kinematics_at(th)[1] });
-                    break;
-                }
+            let (station, side0) = (self.station, self.side);
+            if let Some(k) = (1..=SAMPLES).find(|&k| (xs[k] >= station) != side0) {
+                let a = te * (k - 1) as f64 / SAMPLES as f64;
+                let b = te * k as f64 / SAMPLES as f64;
+                let th = bisect_side(|th| (x(th) >= station) != side0, a, b);
+                self.path.crossing = Some(Crossing {
+                    t: step.time_at(th),
+                    y: step.kinematics_at(th)[1],
+                });
             }
         }
         self.side = xs[SAMPLES] >= self.station;
@@ -164,7 +171,10 @@ pub fn golden_min(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
         }
     }
     let (fa, fb) = (f(a), f(b));
-    [(a, fa), (b, fb), (c, fc), (d, fd)].into_iter().min_by(|p, q| p.1.total_cmp(&q.1)).expect("four candidates")
+    [(a, fa), (b, fb), (c, fc), (d, fd)]
+        .into_iter()
+        .min_by(|p, q| p.1.total_cmp(&q.1))
+        .expect("four candidates")
 }
 
 /// Bisection for the first θ in (a, b] where `changed(θ)` is true, given `changed(a)` false and

@@ -25,10 +25,25 @@ fn row(key: &str, quantity: &str, unit: &str, a: Option<f64>, b: Option<f64>) ->
         (Some(x), Some(y)) => Some(x - y),
         _ => None,
     };
-    Row { key: key.into(), quantity: quantity.into(), unit: unit.into(), a, b, a_minus_b: d }
+    Row {
+        key: key.into(),
+        quantity: quantity.into(),
+        unit: unit.into(),
+        a,
+        b,
+        a_minus_b: d,
+    }
 }
 
-fn dist_rows(out: &mut Vec<Row>, key: &str, what: &str, unit: &str, a: &Distribution, b: &Distribution, stats: &[&str]) {
+fn dist_rows(
+    out: &mut Vec<Row>,
+    key: &str,
+    what: &str,
+    unit: &str,
+    a: &Distribution,
+    b: &Distribution,
+    stats: &[&str],
+) {
     for &s in stats {
         let get = |d: &Distribution| match s {
             "count" => Some(d.count as f64),
@@ -40,7 +55,13 @@ fn dist_rows(out: &mut Vec<Row>, key: &str, what: &str, unit: &str, a: &Distribu
             "max" => d.max,
             _ => None,
         };
-        out.push(row(&format!("{key}_{s}"), &format!("{what}, {s}"), if s == "count" { "particles" } else { unit }, get(a), get(b)));
+        out.push(row(
+            &format!("{key}_{s}"),
+            &format!("{what}, {s}"),
+            if s == "count" { "particles" } else { unit },
+            get(a),
+            get(b),
+        ));
     }
 }
 
@@ -49,15 +70,61 @@ pub fn rows(c: &Comparison) -> Vec<Row> {
     let (a, b): (&Metrics, &Metrics) = (&c.a.metrics, &c.b.metrics);
     let r = c.reference.length;
     let mut out = vec![
-        row("particles", "particles injected", "particles", Some(a.particles as f64), Some(b.particles as f64)),
-        row("hit", "particles that hit a body", "particles", Some(a.hit as f64), Some(b.hit as f64)),
-        row("hit_twice", "particles that hit a body ≥ 2 times", "particles", Some(a.hit_twice as f64), Some(b.hit_twice as f64)),
-        row("second_hit_share", "share of hit particles that hit again", "1", a.second_hit_share, b.second_hit_share),
-        row("impacts_per_hit", "mean impacts per hit particle", "1", a.mean_impacts_per_hit, b.mean_impacts_per_hit),
+        row(
+            "particles",
+            "particles injected",
+            "particles",
+            Some(a.particles as f64),
+            Some(b.particles as f64),
+        ),
+        row(
+            "hit",
+            "particles that hit a body",
+            "particles",
+            Some(a.hit as f64),
+            Some(b.hit as f64),
+        ),
+        row(
+            "hit_twice",
+            "particles that hit a body ≥ 2 times",
+            "particles",
+            Some(a.hit_twice as f64),
+            Some(b.hit_twice as f64),
+        ),
+        row(
+            "second_hit_share",
+            "share of hit particles that hit again",
+            "1",
+            a.second_hit_share,
+            b.second_hit_share,
+        ),
+        row(
+            "impacts_per_hit",
+            "mean impacts per hit particle",
+            "1",
+            a.mean_impacts_per_hit,
+            b.mean_impacts_per_hit,
+        ),
     ];
     let reach = ["mean", "p50", "p90", "max"];
-    dist_rows(&mut out, "upstream_reach_R", "upstream reach after the first impact", "R", &a.upstream_reach_m.scaled(1.0 / r), &b.upstream_reach_m.scaled(1.0 / r), &reach);
-    dist_rows(&mut out, "upstream_reach_m", "upstream reach after the first impact", "m", &a.upstream_reach_m, &b.upstream_reach_m, &reach);
+    dist_rows(
+        &mut out,
+        "upstream_reach_R",
+        "upstream reach after the first impact",
+        "R",
+        &a.upstream_reach_m.scaled(1.0 / r),
+        &b.upstream_reach_m.scaled(1.0 / r),
+        &reach,
+    );
+    dist_rows(
+        &mut out,
+        "upstream_reach_m",
+        "upstream reach after the first impact",
+        "m",
+        &a.upstream_reach_m,
+        &b.upstream_reach_m,
+        &reach,
+    );
     dist_rows(
         &mut out,
         "crossing_abs_y_R",
@@ -70,35 +137,119 @@ pub fn rows(c: &Comparison) -> Vec<Row> {
     let pk = |m: &Metrics| m.peak_front.map(|p| p.value);
     let px = |m: &Metrics| m.peak_front.map(|p| p.x / r);
     let py = |m: &Metrics| m.peak_front.map(|p| p.y / r);
-    out.push(row("peak_front", "peak total n/n∞ over cells with x < x_c", "n/n∞", pk(a), pk(b)));
-    out.push(row("peak_front_x_R", "  x of that cell's centre", "R", px(a), px(b)));
-    out.push(row("peak_front_y_R", "  y of that cell's centre", "R", py(a), py(b)));
+    out.push(row(
+        "peak_front",
+        "peak total n/n∞ over cells with x < x_c",
+        "n/n∞",
+        pk(a),
+        pk(b),
+    ));
+    out.push(row(
+        "peak_front_x_R",
+        "  x of that cell's centre",
+        "R",
+        px(a),
+        px(b),
+    ));
+    out.push(row(
+        "peak_front_y_R",
+        "  y of that cell's centre",
+        "R",
+        py(a),
+        py(b),
+    ));
     let lw = |m: &Metrics| m.layer.map(|l| l.width / r);
     let lp = |m: &Metrics| m.layer.map(|l| l.peak);
-    out.push(row("layer_width_R", "reflected-layer width on the stagnation line (5 % of peak)", "R", lw(a), lw(b)));
-    out.push(row("layer_peak", "  band-mean reflected n/n∞ at its peak", "n/n∞", lp(a), lp(b)));
-    dist_rows(&mut out, "first_rebound_abs_omega", "|ω| just after the first impact", "rad/s", &a.first_rebound_abs_omega, &b.first_rebound_abs_omega, &["mean", "p90"]);
-    dist_rows(&mut out, "first_rebound_speed", "speed just after the first impact", "m/s", &a.first_rebound_speed, &b.first_rebound_speed, &["mean"]);
+    out.push(row(
+        "layer_width_R",
+        "reflected-layer width on the stagnation line (5 % of peak)",
+        "R",
+        lw(a),
+        lw(b),
+    ));
+    out.push(row(
+        "layer_peak",
+        "  band-mean reflected n/n∞ at its peak",
+        "n/n∞",
+        lp(a),
+        lp(b),
+    ));
+    dist_rows(
+        &mut out,
+        "first_rebound_abs_omega",
+        "|ω| just after the first impact",
+        "rad/s",
+        &a.first_rebound_abs_omega,
+        &b.first_rebound_abs_omega,
+        &["mean", "p90"],
+    );
+    dist_rows(
+        &mut out,
+        "first_rebound_speed",
+        "speed just after the first impact",
+        "m/s",
+        &a.first_rebound_speed,
+        &b.first_rebound_speed,
+        &["mean"],
+    );
     let d = &c.first_impact_difference;
     let both = |v: Option<f64>| row_cross(v);
-    out.push(row("first_impact_both", "particles that hit in both A and B", "particles", Some(d.count as f64), Some(d.count as f64)));
-    out.push(Row { key: "first_impact_abs_domega_mean".into(), quantity: "same particle, first impact: |ω_A − ω_B| after, mean".into(), unit: "rad/s".into(), ..both(d.mean_abs_domega) });
-    out.push(Row { key: "first_impact_abs_domega_max".into(), quantity: "same particle, first impact: |ω_A − ω_B| after, max".into(), unit: "rad/s".into(), ..both(d.max_abs_domega) });
-    out.push(Row { key: "first_impact_domega_relative".into(), quantity: "same particle, first impact: mean |ω_A − ω_B| / mean |ω_A|".into(), unit: "1".into(), ..both(d.relative_domega) });
-    out.push(Row { key: "first_impact_abs_dv_mean".into(), quantity: "same particle, first impact: |v_A − v_B| after, mean".into(), unit: "m/s".into(), ..both(d.mean_abs_dv) });
-    out.push(Row { key: "first_impact_abs_dv_max".into(), quantity: "same particle, first impact: |v_A − v_B| after, max".into(), unit: "m/s".into(), ..both(d.max_abs_dv) });
+    out.push(row(
+        "first_impact_both",
+        "particles that hit in both A and B",
+        "particles",
+        Some(d.count as f64),
+        Some(d.count as f64),
+    ));
+    out.push(Row {
+        key: "first_impact_abs_domega_mean".into(),
+        quantity: "same particle, first impact: |ω_A − ω_B| after, mean".into(),
+        unit: "rad/s".into(),
+        ..both(d.mean_abs_domega)
+    });
+    out.push(Row {
+        key: "first_impact_abs_domega_max".into(),
+        quantity: "same particle, first impact: |ω_A − ω_B| after, max".into(),
+        unit: "rad/s".into(),
+        ..both(d.max_abs_domega)
+    });
+    out.push(Row {
+        key: "first_impact_domega_relative".into(),
+        quantity: "same particle, first impact: mean |ω_A − ω_B| / mean |ω_A|".into(),
+        unit: "1".into(),
+        ..both(d.relative_domega)
+    });
+    out.push(Row {
+        key: "first_impact_abs_dv_mean".into(),
+        quantity: "same particle, first impact: |v_A − v_B| after, mean".into(),
+        unit: "m/s".into(),
+        ..both(d.mean_abs_dv)
+    });
+    out.push(Row {
+        key: "first_impact_abs_dv_max".into(),
+        quantity: "same particle, first impact: |v_A − v_B| after, max".into(),
+        unit: "m/s".into(),
+        ..both(d.max_abs_dv)
+    });
     out
 }
 
 /// A row of a quantity that compares A with B (only the A − B column is filled).
 fn row_cross(v: Option<f64>) -> Row {
-    Row { key: String::new(), quantity: String::new(), unit: String::new(), a: None, b: None, a_minus_b: v }
+    Row {
+        key: String::new(),
+        quantity: String::new(),
+        unit: String::new(),
+        a: None,
+        b: None,
+        a_minus_b: v,
+    }
 }
 
 fn fmt(v: Option<f64>) -> String {
     match v {
         None => "–".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) if x.fract() == 0.0 && x.abs() < 1e9 => format!("{x:.0}"),
         Some(x) if x.abs() >= 1e4 || x.abs() < 1e-3 => format!("{x:.4e}"),
         Some(x) => format!("{x:.4}"),
@@ -109,10 +260,31 @@ fn fmt(v: Option<f64>) -> String {
 pub fn text(c: &Comparison) -> String {
     use std::fmt::Write;
     let mut s = String::new();
-    let _ = writeln!(s, "A = {} ({}), B = {} ({}); {} particles each; R = {} m", c.a.scene_name, c.a.impact_model, c.b.scene_name, c.b.impact_model, c.particles, c.reference.length);
-    let _ = writeln!(s, "{:<62} {:>6} {:>12} {:>12} {:>12}", "quantity", "unit", "A", "B", "A − B");
+    let _ = writeln!(
+        s,
+        "A = {} ({}), B = {} ({}); {} particles each; R = {} m",
+        c.a.scene_name,
+        c.a.impact_model,
+        c.b.scene_name,
+        c.b.impact_model,
+        c.particles,
+        c.reference.length
+    );
+    let _ = writeln!(
+        s,
+        "{:<62} {:>6} {:>12} {:>12} {:>12}",
+        "quantity", "unit", "A", "B", "A − B"
+    );
     for r in rows(c) {
-        let _ = writeln!(s, "{:<62} {:>6} {:>12} {:>12} {:>12}", r.quantity, r.unit, fmt(r.a), fmt(r.b), fmt(r.a_minus_b));
+        let _ = writeln!(
+            s,
+            "{:<62} {:>6} {:>12} {:>12} {:>12}",
+            r.quantity,
+            r.unit,
+            fmt(r.a),
+            fmt(r.b),
+            fmt(r.a_minus_b)
+        );
     }
     s
 }
@@ -122,7 +294,15 @@ pub fn csv(c: &Comparison) -> String {
     let mut s = String::from("key,quantity,unit,a,b,a_minus_b\n");
     let f = |v: Option<f64>| v.map_or_else(String::new, |x| format!("{x}"));
     for r in rows(c) {
-        s.push_str(&format!("{},\"{}\",{},{},{},{}\n", r.key, r.quantity.replace('"', "'"), r.unit, f(r.a), f(r.b), f(r.a_minus_b)));
+        s.push_str(&format!(
+            "{},\"{}\",{},{},{},{}\n",
+            r.key,
+            r.quantity.replace('"', "'"),
+            r.unit,
+            f(r.a),
+            f(r.b),
+            f(r.a_minus_b)
+        ));
     }
     s
 }
