@@ -6,10 +6,11 @@
 
 use crate::impact::{self, Collision, ImpactRecord};
 use crate::inject::ParticleInit;
-use crate::integrate::{Integrator, Rhs, Step};
+use crate::integrate::{IntegrationError, Integrator, Rhs, Step};
 use crate::scene::ContactRadius;
 use crate::state::{ParticleState, Point2, StateVec, Vec2};
 use crate::walls::PathSegment;
+use crate::walls::path::chord_deviation_bound;
 use crate::world::World;
 
 /// Side of the domain box through which a particle left.
@@ -86,6 +87,35 @@ impl Fate {
     }
 }
 
+/// Why the integrator gave up on a particle (the fate is then [`Fate::Failed`]); mirrors
+/// [`IntegrationError`] without its message fields.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FailReason {
+    /// A fixed explicit step beyond the method's stability limit: `lambda_h` = λ_v·h > `limit`.
+    TooStiff { lambda_h: f64, limit: f64 },
+    /// The state or its derivative became non-finite.
+    NonFinite,
+    /// The adaptive step underflowed, or too many consecutive rejections.
+    StepSizeUnderflow,
+    /// An integrator parameter is out of range, or the time interval is empty.
+    InvalidParameter,
+}
+
+impl From<&IntegrationError> for FailReason {
+    fn from(e: &IntegrationError) -> Self {
+        match *e {
+            IntegrationError::TooStiff { lambda_h, limit, .. } => FailReason::TooStiff { lambda_h, limit },
+            IntegrationError::NonFinite { .. } => FailReason::NonFinite,
+            IntegrationError::StepSizeUnderflow { .. } | IntegrationError::TooManyRejections { .. } => {
+                FailReason::StepSizeUnderflow
+            }
+            IntegrationError::InvalidParameter { .. } | IntegrationError::EmptyInterval { .. } => {
+                FailReason::InvalidParameter
+            }
+        }
+    }
+}
+
 /// One wall hit, in global coordinates, with the impact model's full record.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImpactEvent {
@@ -143,6 +173,8 @@ pub struct Outcome {
     pub last: ParticleState,
     pub impacts: u32,
     pub steps: u64,
+    /// Why, when the fate is [`Fate::Failed`]; `None` otherwise.
+    pub failure: Option<FailReason>,
 }
 
 /// `integrate::Step` seen as the path of the particle centre over the step.
@@ -163,6 +195,11 @@ impl PathSegment for StepPath<'_> {
     fn duration(&self) -> f64 {
         self.0.h()
     }
+    #[inline]
+    fn position_velocity(&self, theta: f64) -> (Point2, Vec2) {
+        let y = self.0.kinematics_at(theta);
+        (Point2::new(y[0], y[1]), Vec2::new(y[2], y[3]))
+    }
 }
 
 /// Track one particle to its fate in `world` with dynamics `rhs`.
@@ -177,7 +214,7 @@ pub fn track_particle<R: Rhs, O: Observer>(world: &World, rhs: &R, init: &Partic
     let tol = world.limits.contact_tolerance * radius;
     let finish = |obs: &mut O, fate: Fate, last: ParticleState, impacts: u32, steps: u64| {
         obs.end(fate, &last);
-        Outcome { fate, last, impacts, steps }
+        Outcome { fate, last, impacts, steps, failure: None }
     };
 
     // Injection checks: a particle that cannot be tracked gets the fate `Rejected`.
@@ -204,11 +241,15 @@ pub fn track_particle<R: Rhs, O: Observer>(world: &World, rhs: &R, init: &Partic
         }
         let step = match integrator.advance(rhs, state.t, &y, t_end) {
             Ok(s) => s,
-            Err(_) => return finish(obs, Fate::Failed, state, impacts, steps),
+            Err(e) => {
+                let out = finish(obs, Fate::Failed, state, impacts, steps);
+                return Outcome { failure: Some(FailReason::from(&e)), ..out };
+            }
         };
         steps += 1;
         if !step.y1.iter().all(|c| c.is_finite()) {
-            return finish(obs, Fate::Failed, state, impacts, steps);
+            let out = finish(obs, Fate::Failed, state, impacts, steps);
+            return Outcome { failure: Some(FailReason::NonFinite), ..out };
         }
         let path = StepPath(&step);
         let contact = world.walls.first_contact(&path, contact_radius, tol);
@@ -271,6 +312,9 @@ const EXIT_SAMPLES: usize = 8;
 /// two of the samples within one step is not seen; the box is far from bodies in every shipped
 /// scene and steps are short against it.)
 fn first_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<(f64, Side)> {
+    if step_box_inside(world, path.0) {
+        return None;
+    }
     let outside = |theta: f64| -> Option<Side> { side_outside(world, &path.position(theta)) };
     let mut lo = 0.0;
     for k in 1..=EXIT_SAMPLES {
@@ -293,6 +337,28 @@ fn first_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<(f
         lo = hi;
     }
     None
+}
+
+/// Whether the whole step's path provably stays inside the domain box: the chord from y0 to y1
+/// loosened by [`chord_deviation_bound`] (exact for the polynomial dense outputs, see
+/// [`crate::walls::path`]) lies strictly inside. Costs one dense-output evaluation (the
+/// midpoint) instead of the [`EXIT_SAMPLES`] samples, for the steps far from the boundary.
+fn step_box_inside(world: &World, step: &Step) -> bool {
+    let h = step.h();
+    let (y0, y1) = (&step.y0, &step.y1);
+    let p0 = Point2::new(y0[0], y0[1]);
+    let p1 = Point2::new(y1[0], y1[1]);
+    let d0 = Vec2::new(y0[2], y0[3]) * h;
+    let d1 = Vec2::new(y1[2], y1[3]) * h;
+    let m = step.kinematics_at(0.5);
+    let pm = Point2::new(m[0], m[1]);
+    let dev = chord_deviation_bound(1.0, &p0, &p1, &d0, &d1, &pm);
+    let d = &world.domain;
+    // NaN anywhere makes every comparison false: not inside, the sampling decides.
+    p0.x.min(p1.x) - dev > d.min.x
+        && p0.x.max(p1.x) + dev < d.max.x
+        && p0.y.min(p1.y) - dev > d.min.y
+        && p0.y.max(p1.y) + dev < d.max.y
 }
 
 fn side_outside(world: &World, p: &Point2) -> Option<Side> {

@@ -143,11 +143,11 @@ impl Walls {
     /// `None` for a non-finite path, radius or duration, or a negative radius.
     pub fn first_contact(&self, path: &impl PathSegment, radius: f64, tol: f64) -> Option<Contact> {
         let dur = path.duration();
-        let p0 = path.position(0.0);
-        let p1 = path.position(1.0);
-        let d0 = path.velocity(0.0) * dur;
-        let d1 = path.velocity(1.0) * dur;
-        let pm = path.position(0.5);
+        let (p0, v0) = path.position_velocity(0.0);
+        let (p1, v1) = path.position_velocity(1.0);
+        let (pm, vm) = path.position_velocity(0.5);
+        let (d0, d1) = (v0 * dur, v1 * dur);
+        let dm0 = vm * dur;
         if self.is_empty()
             || !(radius >= 0.0 && radius.is_finite() && dur.is_finite())
             || ![p0, p1, pm, Point2::from(d0), Point2::from(d1)]
@@ -242,7 +242,12 @@ impl Walls {
             let h = n.b - n.a;
             let chord = n.pb - n.pa;
             let m = 0.5 * (n.a + n.b);
-            let pm = if n.depth == 0 { pm } else { path.position(m) };
+            let (pm, dm) = if n.depth == 0 {
+                (pm, dm0)
+            } else {
+                let (p, v) = path.position_velocity(m);
+                (p, v * dur)
+            };
             let dev = chord_deviation_bound(h, &n.pa, &n.pb, &n.da, &n.db, &pm);
             let exact = dev <= eta
                 || n.depth >= MAX_DEPTH
@@ -263,7 +268,8 @@ impl Walls {
             };
             let a2 = n.a + s0 * h;
             let (pa2, da2) = if s0 > 0.0 {
-                (path.position(a2), path.velocity(a2) * dur)
+                let (p, v) = path.position_velocity(a2);
+                (p, v * dur)
             } else {
                 (n.pa, n.da)
             };
@@ -281,7 +287,6 @@ impl Walls {
                 };
                 top += 1;
             } else {
-                let dm = path.velocity(m) * dur;
                 stack[top] = Node {
                     a: m,
                     pa: pm,

@@ -15,6 +15,13 @@ pub trait PathSegment {
     fn velocity(&self, theta: f64) -> Vec2;
     /// Step length (s).
     fn duration(&self) -> f64;
+    /// Position and velocity at θ together (for paths where both come from one evaluation,
+    /// e.g. a dense output; the default calls [`position`](Self::position) and
+    /// [`velocity`](Self::velocity)).
+    #[inline]
+    fn position_velocity(&self, theta: f64) -> (Point2, Vec2) {
+        (self.position(theta), self.velocity(theta))
+    }
 }
 
 /// Straight motion at constant velocity: x(θ) = x₀ + θ·T·v.
