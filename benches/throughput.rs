@@ -1,7 +1,8 @@
 //! Throughput of whole runs: impacts per second of wall-clock time for the reference scenes S3
 //! (`configs/channel.toml`) and S2 (`configs/cylinder.toml`), on 1 and 2 threads, with the
 //! effects the scene files name (S2/S3: Schiller–Naumann drag, Oesterlé–Bui Dinh Magnus lift,
-//! Dennis spin torque, tsirkunov impacts), no output files. Also particle-steps per second.
+//! Dennis spin torque, tsirkunov impacts), no output files. Also particle-steps per second on 1 and
+//! 2 threads. Per-step cost for each effect set: `benches/effects.rs`.
 //!
 //! `cargo bench --bench throughput`
 
@@ -40,7 +41,11 @@ fn options(threads: usize) -> RunOptions {
         progress: Progress::Quiet,
         interrupt: Arc::new(AtomicBool::new(false)),
         chunk: 512,
-        collect: CollectSpec { sampling: None, impacts: false, grid: None },
+        collect: CollectSpec {
+            sampling: None,
+            impacts: false,
+            grid: None,
+        },
         scene_name: "bench".into(),
     }
 }
@@ -52,15 +57,30 @@ fn bench_scene(c: &mut Criterion, name: &str, path: &str, n: usize) {
     g.sample_size(10);
     g.throughput(Throughput::Elements(probe.impacts.total));
     for threads in [1, 2] {
-        g.bench_with_input(BenchmarkId::from_parameter(format!("{threads}_threads")), &threads, |b, &t| {
-            b.iter(|| run(&world, &options(t), Vec::new()).expect("run").impacts.total)
-        });
+        g.bench_with_input(
+            BenchmarkId::from_parameter(format!("{threads}_threads")),
+            &threads,
+            |b, &t| {
+                b.iter(|| {
+                    run(&world, &options(t), Vec::new())
+                        .expect("run")
+                        .impacts
+                        .total
+                })
+            },
+        );
     }
     g.finish();
     let mut g = c.benchmark_group(format!("{name}_steps"));
     g.sample_size(10);
     g.throughput(Throughput::Elements(probe.steps));
-    g.bench_function("1_thread", |b| b.iter(|| run(&world, &options(1), Vec::new()).expect("run").steps));
+    for threads in [1, 2] {
+        g.bench_with_input(
+            BenchmarkId::from_parameter(format!("{threads}_threads")),
+            &threads,
+            |b, &t| b.iter(|| run(&world, &options(t), Vec::new()).expect("run").steps),
+        );
+    }
     g.finish();
 }
 

@@ -99,7 +99,8 @@ impl Observer for Checker<'_> {
             let theta = seg.theta_end * k as f64 / DENSE_SAMPLES as f64;
             let y = seg.step.at(theta);
             if !y.iter().all(|c| c.is_finite()) {
-                self.non_finite.push(format!("dense output at θ = {theta}: {y:?}"));
+                self.non_finite
+                    .push(format!("dense output at θ = {theta}: {y:?}"));
                 continue;
             }
             self.check_point(&Point2::new(y[0], y[1]), "dense output");
@@ -109,12 +110,21 @@ impl Observer for Checker<'_> {
     fn impact(&mut self, e: &ImpactEvent, before: &ParticleState, after: &ParticleState) {
         self.check_state(before, "impact (arriving)");
         self.check_state(after, "impact (rebound)");
-        let (ein, eout) = (self.energy(&e.vel_in, e.record.omega_in), self.energy(&e.vel_out, e.record.omega_out));
+        let (ein, eout) = (
+            self.energy(&e.vel_in, e.record.omega_in),
+            self.energy(&e.vel_out, e.record.omega_out),
+        );
         // the record's spins are the states' spins
         assert_eq!(e.record.omega_in, before.omega);
         assert_eq!(e.record.omega_out, after.omega);
-        if !(eout <= ein * (1.0 + 1e-12)) {
-            self.energy_gains.push(format!("impact {}: {ein:e} J → {eout:e} J ({:?})", self.events.len(), e.record));
+        // (NaN energies fail too)
+        let gained = eout.is_nan() || ein.is_nan() || eout > ein * (1.0 + 1e-12);
+        if gained {
+            self.energy_gains.push(format!(
+                "impact {}: {ein:e} J → {eout:e} J ({:?})",
+                self.events.len(),
+                e.record
+            ));
         }
         self.events.push(*e);
     }
@@ -146,8 +156,18 @@ fn track_checked(world: &World, id: u64) -> Checked {
             let mut c = Checker::new(self.world, &self.init);
             let outcome = track_particle(self.world, rhs, &self.init, &mut c);
             assert_eq!(c.ends, 1, "particle {}: one end", self.init.id);
-            assert!(c.non_finite.is_empty(), "particle {}: non-finite {:?}", self.init.id, c.non_finite);
-            assert!(c.energy_gains.is_empty(), "particle {}: energy gained {:?}", self.init.id, c.energy_gains);
+            assert!(
+                c.non_finite.is_empty(),
+                "particle {}: non-finite {:?}",
+                self.init.id,
+                c.non_finite
+            );
+            assert!(
+                c.energy_gains.is_empty(),
+                "particle {}: energy gained {:?}",
+                self.init.id,
+                c.energy_gains
+            );
             if !matches!(outcome.fate, Fate::Rejected { .. }) {
                 assert!(
                     c.worst_gap >= 0.0,
@@ -163,11 +183,20 @@ fn track_checked(world: &World, id: u64) -> Checked {
             assert!(outcome.last.is_finite());
             assert_eq!(outcome.impacts as usize, c.events.len());
             assert_eq!(outcome.failure.is_some(), outcome.fate == Fate::Failed);
-            Checked { outcome, events: c.events, segments: c.segments }
+            Checked {
+                outcome,
+                events: c.events,
+                segments: c.segments,
+            }
         }
     }
     let init = world.injection.particle(id, &*world.carrier);
-    with_dynamics(&world.effects, &*world.carrier, init.props, Visit { world, init })
+    with_dynamics(
+        &world.effects,
+        &*world.carrier,
+        init.props,
+        Visit { world, init },
+    )
 }
 
 /// Every particle of `scene` checked, plus a whole `run` whose fates must add up.
@@ -180,13 +209,20 @@ fn check_scene(scene: &Scene) -> Vec<Checked> {
         progress: Progress::Quiet,
         interrupt: Arc::new(AtomicBool::new(false)),
         chunk: 64,
-        collect: CollectSpec { sampling: None, impacts: false, grid: None },
+        collect: CollectSpec {
+            sampling: None,
+            impacts: false,
+            grid: None,
+        },
         scene_name: "hard".into(),
     };
     let summary = run(&world, &opts, Vec::new()).expect("run");
     assert_eq!(summary.fates.total(), n, "fates add up");
     assert_eq!(summary.particles.injected, n);
-    assert_eq!(summary.impacts.total, out.iter().map(|c| c.outcome.impacts as u64).sum::<u64>());
+    assert_eq!(
+        summary.impacts.total,
+        out.iter().map(|c| c.outcome.impacts as u64).sum::<u64>()
+    );
     out
 }
 
@@ -246,7 +282,8 @@ fn comoving(v: [f64; 2]) -> String {
 fn stiff_scene(method: &str) -> Scene {
     let tau_p: f64 = 3950.0 * 1e-14 / (18.0 * 1.8e-5);
     let step = 1e6 * tau_p;
-    let bodies = "[[bodies]]\nshape = \"circle\"\nradius = 0.1\nposition = [0.5, 0.0]\nmaterial = \"steel\"";
+    let bodies =
+        "[[bodies]]\nshape = \"circle\"\nradius = 0.1\nposition = [0.5, 0.0]\nmaterial = \"steel\"";
     parse(&scene_text(
         "kind = \"uniform\"\nvelocity = [1.0, 0.0]",
         ([-1.0, -1.0], [1.0, 1.0]),
@@ -268,7 +305,10 @@ fn stiff_particle_with_the_exponential_integrator_is_tracked_cleanly() {
     // it ends with a tracked fate, never a failure.
     assert!(c.outcome.impacts >= 1, "{:?}", c.outcome);
     assert!(
-        matches!(c.outcome.fate, Fate::Exited { .. } | Fate::Deposited { .. } | Fate::MaxImpacts | Fate::TimedOut),
+        matches!(
+            c.outcome.fate,
+            Fate::Exited { .. } | Fate::Deposited { .. } | Fate::MaxImpacts | Fate::TimedOut
+        ),
         "{:?}",
         c.outcome
     );
@@ -280,9 +320,14 @@ fn stiff_particle_with_rk4_fails_cleanly_with_the_too_stiff_reason() {
     let out = check_scene(&stiff_scene("rk4"));
     let o = out[0].outcome;
     assert_eq!(o.fate, Fate::Failed);
-    let Some(FailReason::TooStiff { lambda_h, limit }) = o.failure else { panic!("{o:?}") };
+    let Some(FailReason::TooStiff { lambda_h, limit }) = o.failure else {
+        panic!("{o:?}")
+    };
     // λ_v h ≥ 10⁶ (Schiller–Naumann f ≥ 1) against RK4's real-axis limit 2.785
-    assert!(lambda_h >= 1e6 && (limit - 2.785).abs() < 1e-3, "{lambda_h} {limit}");
+    assert!(
+        lambda_h >= 1e6 && (limit - 2.785).abs() < 1e-3,
+        "{lambda_h} {limit}"
+    );
     // nothing was integrated: the last state is the injection state
     assert_eq!(o.steps, 0);
     assert_eq!(o.last.pos, Point2::new(-0.5, 0.05));
@@ -313,11 +358,22 @@ fn grazing_incidence_on_a_flat_wall() {
     ));
     let out = check_scene(&scene);
     let c = &out[0];
-    let e = c.events.first().expect("the grazing particle touches the wall");
+    let e = c
+        .events
+        .first()
+        .expect("the grazing particle touches the wall");
     // straight line: contact at x = −0.5 + (y0 − r)/tan β, angle β (the flat face's normal is exact)
     let x_hit = -0.5 + (y0 - r) / beta.tan();
-    assert!((e.centre.x - x_hit).abs() < 1e-3, "x {} vs {x_hit}", e.centre.x);
-    assert!((e.record.angle - beta).abs() < 1e-6 * beta + 1e-15, "β {} vs {beta}", e.record.angle);
+    assert!(
+        (e.centre.x - x_hit).abs() < 1e-3,
+        "x {} vs {x_hit}",
+        e.centre.x
+    );
+    assert!(
+        (e.record.angle - beta).abs() < 1e-6 * beta + 1e-15,
+        "β {} vs {beta}",
+        e.record.angle
+    );
     assert!((e.normal - Vec2::new(0.0, 1.0)).norm() < 1e-12);
     assert!(e.vel_out.y > 0.0, "the rebound leaves the wall");
 }
@@ -349,11 +405,26 @@ fn grazing_incidence_on_a_circle() {
         // position error is ≤ √(2(R + r)τ), the angle error that over R + r.
         let tau = 1e-6 * r;
         let dbeta = (2.0 * tau / (big_r + r)).sqrt();
-        assert!(e.record.angle <= beta + 2.0 * dbeta, "β = {}", e.record.angle);
-        assert!(e.centre.x.abs() <= (2.0 * (big_r + r) * tau).sqrt() + 1e-9, "x = {}", e.centre.x);
+        assert!(
+            e.record.angle <= beta + 2.0 * dbeta,
+            "β = {}",
+            e.record.angle
+        );
+        assert!(
+            e.centre.x.abs() <= (2.0 * (big_r + r) * tau).sqrt() + 1e-9,
+            "x = {}",
+            e.centre.x
+        );
     }
     // Either way (touch within τ or pass by), it must end, tracked.
-    assert!(matches!(c.outcome.fate, Fate::Exited { .. } | Fate::Deposited { .. } | Fate::MaxImpacts), "{:?}", c.outcome);
+    assert!(
+        matches!(
+            c.outcome.fate,
+            Fate::Exited { .. } | Fate::Deposited { .. } | Fate::MaxImpacts
+        ),
+        "{:?}",
+        c.outcome
+    );
 }
 
 #[test]
@@ -378,7 +449,11 @@ fn exactly_normal_incidence_has_no_tangential_velocity_or_spin() {
     assert!(e.record.u1.abs() <= eps, "u1 = {}", e.record.u1);
     assert!((e.record.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-10);
     assert!(e.vel_out.x.abs() <= eps, "v_out = {:?}", e.vel_out);
-    assert!(e.record.omega_out.abs() * 5e-4 <= eps, "ω_out = {}", e.record.omega_out);
+    assert!(
+        e.record.omega_out.abs() * 5e-4 <= eps,
+        "ω_out = {}",
+        e.record.omega_out
+    );
     assert!(e.vel_out.y > 0.0);
     // contact at y = r on the face under x = 0.1
     assert!((e.centre.y - 5e-4).abs() < 1e-6 * 5e-4);
@@ -414,12 +489,23 @@ fn square_corner_dead_on_and_at_an_offset() {
         // on the diagonal through the corner, shifted by `offset` across it
         let start = corner - diag * 0.5 + across * offset;
         let out = check_scene(&square_scene([start.x, start.y]));
-        let e = out[0].events.first().unwrap_or_else(|| panic!("offset {offset}: no hit"));
-        assert!((e.point - corner).norm() < 1e-12, "offset {offset}: contact {:?}", e.point);
+        let e = out[0]
+            .events
+            .first()
+            .unwrap_or_else(|| panic!("offset {offset}: no hit"));
+        assert!(
+            (e.point - corner).norm() < 1e-12,
+            "offset {offset}: contact {:?}",
+            e.point
+        );
         // the vertex normal: from the corner to the centre, which sits at distance r from it
         // with the offset across the diagonal: n = (−√(r² − o²) diag + o across)/r
         let expect = (-diag * (r * r - offset * offset).sqrt() + across * offset) / r;
-        assert!((e.normal - expect).norm() < 1e-3, "offset {offset}: normal {:?} vs {expect:?}", e.normal);
+        assert!(
+            (e.normal - expect).norm() < 1e-3,
+            "offset {offset}: normal {:?} vs {expect:?}",
+            e.normal
+        );
         assert!(((e.centre - corner).norm() - r).abs() <= 1e-6 * r);
     }
 }
@@ -449,13 +535,25 @@ fn thin_plate_at_10_km_per_s_is_never_crossed() {
     for integrator in ["method = \"rk4\"\nstep = 1e-4", "method = \"dopri5\""] {
         let out = check_scene(&thin_plate(integrator));
         let c = &out[0];
-        let e = c.events.first().unwrap_or_else(|| panic!("{integrator}: no hit"));
+        let e = c
+            .events
+            .first()
+            .unwrap_or_else(|| panic!("{integrator}: no hit"));
         let face = 0.3 - 0.5e-4;
-        assert!((e.centre.x - (face - 5e-4)).abs() <= 1e-6 * 5e-4 + 1e-12, "{integrator}: {:?}", e.centre);
+        assert!(
+            (e.centre.x - (face - 5e-4)).abs() <= 1e-6 * 5e-4 + 1e-12,
+            "{integrator}: {:?}",
+            e.centre
+        );
         // every later state stays upstream of the plate: the gas pushes it back at 10 km/s,
         // it bounces until it deposits or reaches max_impacts, never behind the plate
         assert!(c.outcome.last.pos.x < face, "{integrator}: {:?}", c.outcome);
-        assert!(!matches!(c.outcome.fate, Fate::Exited { side: ricochet::track::Side::XMax }));
+        assert!(!matches!(
+            c.outcome.fate,
+            Fate::Exited {
+                side: ricochet::track::Side::XMax
+            }
+        ));
     }
 }
 
@@ -493,12 +591,19 @@ fn particles_driven_into_a_narrow_wedge_end_deposited_max_impacts_or_exited() {
         ));
         for (i, c) in check_scene(&scene).iter().enumerate() {
             assert!(
-                matches!(c.outcome.fate, Fate::Deposited { .. } | Fate::MaxImpacts | Fate::Exited { .. }),
+                matches!(
+                    c.outcome.fate,
+                    Fate::Deposited { .. } | Fate::MaxImpacts | Fate::Exited { .. }
+                ),
                 "{angle_deg}° particle {i}: {:?}",
                 c.outcome
             );
             // never past the apex
-            assert!(c.outcome.last.pos.x < 0.0, "{angle_deg}° particle {i}: {:?}", c.outcome.last);
+            assert!(
+                c.outcome.last.pos.x < 0.0,
+                "{angle_deg}° particle {i}: {:?}",
+                c.outcome.last
+            );
         }
     }
 }
@@ -524,10 +629,19 @@ fn gravity_bounces_come_to_rest_in_a_bounded_number_of_impacts() {
     ));
     let out = check_scene(&scene);
     let c = &out[0];
-    assert_eq!(c.outcome.fate, Fate::Deposited { body: 0 }, "{:?}", c.outcome);
+    assert_eq!(
+        c.outcome.fate,
+        Fate::Deposited { body: 0 },
+        "{:?}",
+        c.outcome
+    );
     let v0 = (2.0 * 9.81 * 0.01f64).sqrt();
     let n_max = ((v0 / 1e-3).ln() / 2f64.ln()).ceil() as u32 + 1;
-    assert!(c.outcome.impacts <= n_max, "{} impacts > {n_max}", c.outcome.impacts);
+    assert!(
+        c.outcome.impacts <= n_max,
+        "{} impacts > {n_max}",
+        c.outcome.impacts
+    );
     assert!(c.outcome.impacts >= 3);
 }
 
@@ -547,8 +661,17 @@ fn stagnation_flow_pushes_particles_onto_the_wall_until_they_rest() {
     ));
     let out = check_scene(&scene);
     let c = &out[0];
-    assert_eq!(c.outcome.fate, Fate::Deposited { body: 0 }, "{:?}", c.outcome);
-    assert!(c.outcome.impacts >= 1 && c.outcome.impacts <= 30, "{} impacts", c.outcome.impacts);
+    assert_eq!(
+        c.outcome.fate,
+        Fate::Deposited { body: 0 },
+        "{:?}",
+        c.outcome
+    );
+    assert!(
+        c.outcome.impacts >= 1 && c.outcome.impacts <= 30,
+        "{} impacts",
+        c.outcome.impacts
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -573,20 +696,33 @@ fn injected_touching_the_wall_is_tracked() {
     let r = 5e-4;
     // Distance exactly r, moving along the wall: sliding is not a contact, it exits.
     let out = check_scene(&injected_at(r, [30.0, 0.0]));
-    assert_eq!(out[0].outcome.fate, Fate::Exited { side: ricochet::track::Side::XMax });
+    assert_eq!(
+        out[0].outcome.fate,
+        Fate::Exited {
+            side: ricochet::track::Side::XMax
+        }
+    );
     assert_eq!(out[0].outcome.impacts, 0);
     // Distance exactly r, moving into the wall: an impact at once (t = 0), then tracked on.
     let out = check_scene(&injected_at(r, [30.0, -10.0]));
     let e = out[0].events.first().expect("an immediate impact");
     assert!(e.time <= 1e-12, "t = {}", e.time);
     assert!(e.vel_out.y > 0.0);
-    assert!(!matches!(out[0].outcome.fate, Fate::Rejected { .. } | Fate::Failed));
+    assert!(!matches!(
+        out[0].outcome.fate,
+        Fate::Rejected { .. } | Fate::Failed
+    ));
 }
 
 #[test]
 fn injected_overlapping_the_wall_is_rejected_with_the_body() {
     let out = check_scene(&injected_at(0.5 * 5e-4, [30.0, 0.0]));
-    assert_eq!(out[0].outcome.fate, Fate::Rejected { reason: RejectReason::InsideBody(0) });
+    assert_eq!(
+        out[0].outcome.fate,
+        Fate::Rejected {
+            reason: RejectReason::InsideBody(0)
+        }
+    );
     assert_eq!(out[0].outcome.steps, 0);
 }
 
@@ -610,7 +746,11 @@ fn spin_of_ten_million_rad_per_s_with_magnus_and_dennis() {
     ));
     let out = check_scene(&scene);
     for c in &out {
-        assert!(matches!(c.outcome.fate, Fate::Exited { .. }), "{:?}", c.outcome);
+        assert!(
+            matches!(c.outcome.fate, Fate::Exited { .. }),
+            "{:?}",
+            c.outcome
+        );
         assert!(c.outcome.last.omega.abs() < 1e7);
     }
     assert!(out.iter().map(|c| c.outcome.impacts).sum::<u32>() >= 8);
@@ -656,16 +796,32 @@ fn impacts_at_the_stick_slip_boundary_a_tau_five_sevenths() {
         ));
         let out = check_scene(&scene);
         let e = *out[0].events.first().expect("hit");
-        assert!((e.record.angle - beta).abs() < 1e-12, "β {} vs {beta}", e.record.angle);
-        assert!((e.record.a_tau - 5.0 / 7.0).abs() < 1e-8, "a_τ {}", e.record.a_tau);
+        assert!(
+            (e.record.angle - beta).abs() < 1e-12,
+            "β {} vs {beta}",
+            e.record.angle
+        );
+        assert!(
+            (e.record.a_tau - 5.0 / 7.0).abs() < 1e-8,
+            "a_τ {}",
+            e.record.a_tau
+        );
         assert!(e.record.omega_out.is_finite() && e.record.alpha_l.is_finite());
         rebounds.push((e.vel_out, e.record.omega_out * r));
     }
     // The model is continuous across a_τ = 5/7 (slip and stick give the same rebound there):
     // ±1e-9 in β moves the rebound by O(1e-9) relative, not by a jump.
     for (v, wr) in &rebounds[1..] {
-        assert!((v - rebounds[0].0).norm() < 1e-6 * speed, "{v:?} vs {:?}", rebounds[0].0);
-        assert!((wr - rebounds[0].1).abs() < 1e-6 * speed, "{wr} vs {}", rebounds[0].1);
+        assert!(
+            (v - rebounds[0].0).norm() < 1e-6 * speed,
+            "{v:?} vs {:?}",
+            rebounds[0].0
+        );
+        assert!(
+            (wr - rebounds[0].1).abs() < 1e-6 * speed,
+            "{wr} vs {}",
+            rebounds[0].1
+        );
     }
 }
 
@@ -677,15 +833,24 @@ fn impacts_at_the_stick_slip_boundary_a_tau_five_sevenths() {
 fn s2_with_tenth_micron_and_five_millimetre_particles() {
     let text = std::fs::read_to_string("configs/cylinder.toml").expect("S2 ships");
     // no output files; 12 particles
-    let text = text.split("[output.").next().unwrap().replace("count = 2000", "count = 12");
+    let text = text
+        .split("[output.")
+        .next()
+        .unwrap()
+        .replace("count = 2000", "count = 12");
     assert!(text.contains("diameter = 100e-6"));
     for d in ["1e-7", "5e-3"] {
         let t = text.replace("diameter = 100e-6", &format!("diameter = {d}"));
-        let scene = scene::parse(&t, Path::new("configs/cylinder.toml")).unwrap_or_else(|e| panic!("{e}"));
+        let scene =
+            scene::parse(&t, Path::new("configs/cylinder.toml")).unwrap_or_else(|e| panic!("{e}"));
         let out = check_scene(&scene);
         assert_eq!(out.len(), 12);
         for c in &out {
-            assert!(!matches!(c.outcome.fate, Fate::Failed | Fate::Rejected { .. }), "d = {d}: {:?}", c.outcome);
+            assert!(
+                !matches!(c.outcome.fate, Fate::Failed | Fate::Rejected { .. }),
+                "d = {d}: {:?}",
+                c.outcome
+            );
         }
         if d == "5e-3" {
             // ballistic: the central particles hit the cylinder
@@ -702,14 +867,42 @@ fn s2_with_tenth_micron_and_five_millimetre_particles() {
 fn nan_and_infinite_values_are_rejected_naming_the_key() {
     let text = std::fs::read_to_string("configs/channel.toml").expect("S3 ships");
     let cases = [
-        ("density = 1.2                   # kg/m³", "density = nan", "gas.density"),
-        ("viscosity = 1.8e-5              # Pa s", "viscosity = inf", "gas.viscosity"),
-        ("velocity = [50.0, 0.0]          # m/s", "velocity = [50.0, -inf]", "carrier.velocity[1]"),
-        ("min = [-0.001, -0.006]", "min = [nan, -0.006]", "domain.min[0]"),
-        ("vertices = [[0.0, -0.005], [1.0, -0.005]]", "vertices = [[0.0, -0.005], [+inf, -0.005]]", "bodies[0].vertices[1][0]"),
+        (
+            "density = 1.2                   # kg/m³",
+            "density = nan",
+            "gas.density",
+        ),
+        (
+            "viscosity = 1.8e-5              # Pa s",
+            "viscosity = inf",
+            "gas.viscosity",
+        ),
+        (
+            "velocity = [50.0, 0.0]          # m/s",
+            "velocity = [50.0, -inf]",
+            "carrier.velocity[1]",
+        ),
+        (
+            "min = [-0.001, -0.006]",
+            "min = [nan, -0.006]",
+            "domain.min[0]",
+        ),
+        (
+            "vertices = [[0.0, -0.005], [1.0, -0.005]]",
+            "vertices = [[0.0, -0.005], [+inf, -0.005]]",
+            "bodies[0].vertices[1][0]",
+        ),
         ("diameter = 50e-6", "diameter = nan", "particles.diameter"),
-        ("initial_spin = 0.0", "initial_spin = -inf", "particles.initial_spin"),
-        ("start = [0.0, -0.004975]", "start = [0.0, nan]", "injectors[0].start[1]"),
+        (
+            "initial_spin = 0.0",
+            "initial_spin = -inf",
+            "particles.initial_spin",
+        ),
+        (
+            "start = [0.0, -0.004975]",
+            "start = [0.0, nan]",
+            "injectors[0].start[1]",
+        ),
         ("rtol = 1e-6", "rtol = nan", "integrator.rtol"),
         ("max_step = 1e-4", "max_step = inf", "integrator.max_step"),
         ("max_time = 0.5", "max_time = nan", "limits.max_time"),
@@ -718,9 +911,14 @@ fn nan_and_infinite_values_are_rejected_naming_the_key() {
     for (from, to, key) in cases {
         assert!(text.contains(from), "{from}");
         let t = text.replacen(from, to, 1);
-        let err = scene::parse(&t, Path::new("channel.toml")).err().unwrap_or_else(|| panic!("{to} accepted"));
+        let err = scene::parse(&t, Path::new("channel.toml"))
+            .err()
+            .unwrap_or_else(|| panic!("{to} accepted"));
         let msg = err.to_string();
-        assert!(msg.contains(key), "{to}: message does not name `{key}`: {msg}");
+        assert!(
+            msg.contains(key),
+            "{to}: message does not name `{key}`: {msg}"
+        );
         assert!(msg.contains("finite"), "{to}: {msg}");
     }
 }
