@@ -159,11 +159,13 @@ impl Integrator {
         self.kind
     }
 
-    /// Forget history (the FSAL derivative and the step-size memory) after the state jumped
-    /// (an impact). Counters are kept.
+    /// Forget history after the state jumped (an impact): the FSAL derivative and the PI
+    /// controller's error memory. The last step size is kept as the first guess: the motion
+    /// after a rebound has the same time scales as before it, and a guess that is too large
+    /// costs one rejected trial, while a fresh automatic start costs two extra right-hand-side
+    /// evaluations and a deliberately small first step every time. Counters are kept.
     pub fn restart(&mut self) {
         self.cache = None;
-        self.h_next = 0.0;
         self.err_old = 1e-4;
     }
 
