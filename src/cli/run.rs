@@ -74,7 +74,7 @@ pub fn run_scene(
     let world = World::build(scene)?;
     std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: cannot create the output directory: {e}", out_dir.display()))?;
     let mut collect = collect_spec(scene);
-    let mut recorders = crate::record::files::recorders_for(scene, &world, out_dir)?;
+    let mut recorders = crate::record::files::recorders_for(scene, out_dir)?;
     if let Some(path) = plot {
         // A picture needs trajectory points and impact points even when no file asks for them.
         collect.sampling.get_or_insert(Sampling::EverySteps(1));

@@ -2,31 +2,15 @@
 //!
 //! ## Normalisation
 //!
-//! A line injector of length L releasing N particles, each moving at speed U_in normal to the
-//! line, stands for a steady particle flux Ṅ per unit time through the line with number density
-//! n∞ = Ṅ/(U_in L) just upstream of it. In the steady state the mean number of particles in a
-//! cell of area A is Ṅ times the mean residence time in the cell per released particle,
-//! Ṅ · Σ_i dt_i / N, so
-//!
-//! ```text
-//! n / n∞ = U_in · L / (N · A) · Σ_i dt_i        (dt_i: residence time of particle i in the cell)
-//! ```
-//!
-//! U_in is taken per injector as the mean over its particles of |v₀ · n̂| (v₀ the injection
-//! velocity, n̂ the unit normal of the line); with `velocity = "gas"` at x = −5R in S2 it is
-//! 0.96–0.97 U. Several line injectors add their own contributions, each normalised by itself
-//! (meaningful when they continue one line at one density). Point and CSV injectors have no
-//! line: the concentration is then not defined and [`Weights::new`] refuses them.
-//!
-//! Cells cut by a body count with their full area A (their n/n∞ is low by the solid fraction).
-//! Residence times come from [`crate::record::collect::Collector`], which samples each
-//! integration step at least twice per cell width.
+//! The fields come from [`crate::record::concentration::ConcentrationGrid`], the one
+//! normalisation of the program (see its module docs): n/n∞ = Σ_i w_i dt_i / A with
+//! w_i = U_i L/N the flux share of particle i (U_i its normal injection speed). This module
+//! only reads the fields: peaks and the reflected-layer width.
 
 use serde::Serialize;
 
-use crate::inject::ParticleInit;
-use crate::record::collect::{GridSpec, Residence};
-use crate::scene::Injector;
+use crate::record::collect::GridSpec;
+use crate::record::concentration::ConcentrationGrid;
 
 /// The two populations and their sum.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,34 +23,22 @@ pub struct Fields {
 }
 
 impl Fields {
-    pub fn new(grid: GridSpec) -> Self {
+    /// The n/n∞ fields of an accumulated concentration grid.
+    pub fn from_grid(g: &ConcentrationGrid) -> Self {
+        Self {
+            grid: g.grid,
+            incident: g.incident().concentration,
+            reflected: g.reflected().concentration,
+        }
+    }
+
+    /// Zero fields on `grid`.
+    pub fn zeros(grid: GridSpec) -> Self {
         let n = grid.nx * grid.ny;
         Self {
             grid,
             incident: vec![0.0; n],
             reflected: vec![0.0; n],
-        }
-    }
-
-    /// Cell area A (m²).
-    pub fn cell_area(&self) -> f64 {
-        let (dx, dy) = self.grid.spacing();
-        dx * dy
-    }
-
-    /// Add one particle's residence list with weight `w` = U_in L / N (m²/s) of its injector.
-    pub fn add(&mut self, residence: &[Residence], w: f64) {
-        let k = w / self.cell_area();
-        for r in residence {
-            let c = r.cell as usize;
-            let target = if r.population == 0 {
-                &mut self.incident
-            } else {
-                &mut self.reflected
-            };
-            if let Some(v) = target.get_mut(c) {
-                *v += r.dt * k;
-            }
         }
     }
 
@@ -86,64 +58,6 @@ impl Fields {
             self.grid.min.x + (ix as f64 + 0.5) * dx,
             self.grid.min.y + (iy as f64 + 0.5) * dy,
         )
-    }
-}
-
-/// Concentration weights U_in L / N (m²/s) per injector.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Weights {
-    pub per_injector: Vec<f64>,
-    /// U_in per injector (m/s).
-    pub u_in: Vec<f64>,
-}
-
-impl Weights {
-    /// From the injectors and the injected particles (in id order). Errors name the injector
-    /// that has no line, or a line whose particles do not cross it.
-    pub fn new(injectors: &[Injector], inits: &[ParticleInit]) -> Result<Self, String> {
-        let mut sum = vec![0.0; injectors.len()];
-        let mut count = vec![0u64; injectors.len()];
-        for p in inits {
-            if let Some(Injector::Line { start, end, .. }) = injectors.get(p.injector) {
-                let t = (end - start).normalize();
-                let n = crate::state::Vec2::new(-t.y, t.x);
-                sum[p.injector] += p.state.vel.dot(&n).abs();
-                count[p.injector] += 1;
-            }
-        }
-        let mut per_injector = Vec::with_capacity(injectors.len());
-        let mut u_in = Vec::with_capacity(injectors.len());
-        for (k, inj) in injectors.iter().enumerate() {
-            let Injector::Line {
-                start,
-                end,
-                count: n,
-                ..
-            } = inj
-            else {
-                return Err(format!(
-                    "injectors[{k}] is a {} injector: the concentration n/n∞ is defined for line injectors only (the flux through the line sets n∞)",
-                    if matches!(inj, Injector::Point { .. }) {
-                        "point"
-                    } else {
-                        "csv"
-                    }
-                ));
-            };
-            let u = if count[k] > 0 {
-                sum[k] / count[k] as f64
-            } else {
-                0.0
-            };
-            if !(u > 0.0 && u.is_finite()) {
-                return Err(format!(
-                    "injectors[{k}]: the particles do not move across the line (mean normal speed {u} m/s), so n∞ is undefined"
-                ));
-            }
-            per_injector.push(u * (end - start).norm() / *n as f64);
-            u_in.push(u);
-        }
-        Ok(Self { per_injector, u_in })
     }
 }
 
@@ -266,7 +180,7 @@ mod tests {
     fn layer_width_interpolates_the_threshold() {
         // Columns at x = −0.95, −0.85, …, −0.05; reflected mean 0 up to x = −0.55, then
         // c(x) rising linearly to 1 at the last column; threshold 0.05 of the peak.
-        let mut f = Fields::new(grid());
+        let mut f = Fields::zeros(grid());
         for ix in 0..10 {
             let (x, _) = f.centre(ix, 0);
             let c = if x > -0.5 { (x + 0.55) / 0.5 } else { 0.0 };
@@ -284,13 +198,13 @@ mod tests {
 
     #[test]
     fn layer_without_reflected_particles_is_none() {
-        let f = Fields::new(grid());
+        let f = Fields::zeros(grid());
         assert_eq!(layer_width(&f, 0.0, 0.0, 0.2, 0.05), None);
     }
 
     #[test]
     fn peak_upstream_ignores_downstream_cells() {
-        let mut f = Fields::new(grid());
+        let mut f = Fields::zeros(grid());
         f.reflected[9] = 5.0; // x = −0.05
         f.reflected[3] = 2.0; // x = −0.65
         let p = peak_upstream(&f, &f.reflected.clone(), -0.1).unwrap();

@@ -51,7 +51,8 @@ use crate::scene::{Injector, Sampling, Scene};
 use crate::state::ParticleState;
 use crate::track::{Fate, ImpactEvent, Observer, Segment, track_particle};
 use crate::world::World;
-use field::{Fields, Layer, Peak, Weights};
+use field::{Fields, Layer, Peak};
+use crate::record::concentration::{ConcentrationGrid, Normalisation};
 use path::{PathObserver, ReflectedPath};
 use stats::Distribution;
 
@@ -209,8 +210,8 @@ pub struct Comparison {
     pub b: Case,
     pub reference: Reference,
     pub grid: GridSpec,
-    /// U_in per injector (m/s), the concentration normalisation.
-    pub u_in: Vec<f64>,
+    /// What the concentration values mean.
+    pub normalisation: &'static str,
     /// Particles per scene.
     pub particles: u64,
     pub particles_scale: u32,
@@ -389,7 +390,11 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
     let inits: Vec<ParticleInit> = (0..n)
         .map(|id| wa.injection.particle(id, &*wa.carrier))
         .collect();
-    let weights = Weights::new(&a.injectors, &inits).map_err(CompareError::Setup)?;
+    if Normalisation::for_injectors(&a.injectors) != Normalisation::Upstream {
+        return Err(CompareError::Setup(
+            "the concentration n/n∞ is defined for line injectors only (the flux through the line sets n∞); the scenes have point or CSV injectors".into(),
+        ));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.max(1))
         .build()
@@ -403,7 +408,7 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
     let setup = CaseSetup {
         grid,
         reference,
-        weights: &weights,
+        injectors: &a.injectors,
         stride,
         opts,
     };
@@ -430,7 +435,7 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
         b: cb,
         reference,
         grid,
-        u_in: weights.u_in.clone(),
+        normalisation: Normalisation::Upstream.describe(),
         particles: n,
         particles_scale: opts.particles_scale,
         bodies,
@@ -485,7 +490,7 @@ fn default_grid(scene: &Scene) -> GridSpec {
 struct CaseSetup<'a> {
     grid: GridSpec,
     reference: Reference,
-    weights: &'a Weights,
+    injectors: &'a [crate::scene::Injector],
     stride: u64,
     opts: &'a CompareOptions,
 }
@@ -565,16 +570,14 @@ fn run_case(
     let started = std::time::Instant::now();
     let r = s.reference;
     // Pictures: sample every 1/20 of the time the free stream takes to cross R.
-    let u_ref = s
-        .weights
-        .u_in
+    let u_ref = inits
         .iter()
-        .copied()
+        .map(|p| p.state.vel.norm())
         .fold(0.0, f64::max)
         .max(1e-12);
     let picture_dt = r.length / (20.0 * u_ref);
     let mut summary = Summary::new(&scene.name, inits.len() as u64, s.opts.threads);
-    let mut fields = Fields::new(s.grid);
+    let mut concentration = ConcentrationGrid::new(s.grid, s.injectors);
     let mut tracks = Vec::new();
     let mut impact_points = Vec::new();
     let mut paths = Vec::with_capacity(inits.len());
@@ -597,7 +600,7 @@ fn run_case(
         });
         for (res, p) in results {
             summary.add(world, &res);
-            fields.add(&res.residence, s.weights.per_injector[res.init.injector]);
+            concentration.add(&res);
             for e in &res.impacts {
                 if impact_points.len() < MAX_IMPACT_POINTS {
                     impact_points.push((e.point.x, e.point.y));
@@ -631,6 +634,7 @@ fn run_case(
     let hit = summary.particles.hit;
     let hit_twice = summary.impacts.particles_with_repeat_impacts;
     let ratio = |a: f64, b: u64| (b > 0).then(|| a / b as f64);
+    let fields = Fields::from_grid(&concentration);
     let total = fields.total();
     let metrics = Metrics {
         particles: summary.particles.injected,
@@ -752,8 +756,6 @@ max_time = 1.0
         // block (≤ half a cell of 40 per particle): within 2.5 %.
         let mean = inside / cells as f64;
         assert!((mean - 1.0).abs() < 0.025, "mean n/n∞ = {mean}");
-        assert_eq!(c.u_in.len(), 1);
-        assert!((c.u_in[0] - 10.0).abs() < 1e-12);
     }
 
     #[test]

@@ -104,7 +104,7 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<Written, CompareError> {
     ));
     prov.extra.push((
         "normalisation".into(),
-        format!("n/n_inf = sum(dt) * U_in * L / (N * A), U_in per injector = mean normal injection speed = {:?} m/s; suffix _a: scene A, _b: scene B, _a_minus_b: A - B", c.u_in),
+        format!("{}; suffix _a: scene A, _b: scene B, _a_minus_b: A - B", c.normalisation),
     ));
     match write_fields(&dir.join("concentration.hdf"), &c.grid, &arrays, &prov)? {
         FieldsOutput::Written(p) => written.push(("concentration".to_string(), p)),

@@ -317,7 +317,7 @@ pub fn json(c: &Comparison) -> serde_json::Value {
         "particles_scale": c.particles_scale,
         "reference": c.reference,
         "grid": { "nx": c.grid.nx, "ny": c.grid.ny, "min": [c.grid.min.x, c.grid.min.y], "max": [c.grid.max.x, c.grid.max.y] },
-        "u_in": c.u_in,
+        "normalisation": c.normalisation,
         "rows": rows(c),
     })
 }

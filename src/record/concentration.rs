@@ -6,64 +6,65 @@
 //! sub-sampled along the dense output so that it moves at most half a cell per sample); they are
 //! added here in particle order, so the field does not depend on the number of threads.
 //!
-//! Normalisation: a steady stream of particles crossing an injection line of length L with
-//! normal speed U_in, N particles standing for the stream, has the upstream number density
-//! n∞ = Ṅ / (U_in L). A particle spending dt in a cell of area A adds Ṅ dt / (N A) to the
-//! density there, so the relative concentration is
+//! Normalisation: particle i, released from a line injector of length L that releases N
+//! particles evenly (or uniformly at random) along it, stands for the part L/N of the line and
+//! so for a particle flux Ṅ_i = n∞ U_i L/N, where U_i = |v0_i · n̂| is its injection speed
+//! normal to the line and n∞ the upstream number density. Spending dt_i in a cell of area A it
+//! adds Ṅ_i dt_i / A to the steady number density there, so the relative concentration is
 //!
 //! ```text
-//! n / n∞ = Σ dt · U_in · L / (N · A)
+//! n / n∞ = Σ_i w_i dt_i / A,        w_i = U_i L / N   (m²/s, [`particle_weight`])
 //! ```
 //!
-//! which is 1 in the undisturbed incident stream. `U_in` is the injection velocity's component
-//! normal to the line (the gas velocity at the line's midpoint when the injector says "gas").
-//! For scenes whose injectors are not a single line, only the per-particle residence density
-//! `Σ dt / (N · A)` (s/m²) is meaningful and [`Normalisation::PerParticle`] is used.
+//! which is 1 in the undisturbed incident stream. For scenes with point or CSV injectors no
+//! upstream density is defined and [`Normalisation::PerParticle`] gives `Σ dt / (N A)` (s/m²).
+//! Cells cut by a body count with their full area (their value is low by the solid fraction).
 
 use super::collect::{GridSpec, ParticleResult};
-use crate::carrier::CarrierField;
-use crate::scene::{InitialVelocity, Injector};
+use crate::inject::ParticleInit;
+use crate::scene::Injector;
 use crate::state::Vec2;
 
 /// How residence time becomes a density.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Normalisation {
-    /// n/n∞ for a single line injector: factor U_in·L (m²/s).
-    Upstream { u_in: f64, length: f64 },
+    /// n/n∞: every injector is a line; particle weights [`particle_weight`].
+    Upstream,
     /// Σ dt/(N A) (s/m²), when no upstream density is defined.
     PerParticle,
 }
 
 impl Normalisation {
-    /// The normalisation the scene's injectors allow (see the module docs).
-    pub fn for_injectors(injectors: &[Injector], carrier: &dyn CarrierField) -> Self {
-        let [Injector::Line { start, end, velocity, .. }] = injectors else {
-            return Normalisation::PerParticle;
-        };
-        let along = end - start;
-        let length = along.norm();
-        if length <= 0.0 {
-            return Normalisation::PerParticle;
+    /// `Upstream` when every injector is a line, else `PerParticle`.
+    pub fn for_injectors(injectors: &[Injector]) -> Self {
+        if !injectors.is_empty() && injectors.iter().all(|i| matches!(i, Injector::Line { .. })) {
+            Normalisation::Upstream
+        } else {
+            Normalisation::PerParticle
         }
-        let normal = Vec2::new(-along.y, along.x) / length;
-        let v = match *velocity {
-            InitialVelocity::Gas => carrier.sample(&nalgebra::center(start, end)).velocity,
-            InitialVelocity::Fixed(v) => v,
-            InitialVelocity::Uniform { min, max } => 0.5 * (min + max),
-        };
-        let u_in = v.dot(&normal).abs();
-        if u_in > 0.0 { Normalisation::Upstream { u_in, length } } else { Normalisation::PerParticle }
     }
 
-    /// Name written to files.
-    pub fn describe(&self) -> String {
+    /// What the field values mean, for file attributes and captions.
+    pub fn describe(&self) -> &'static str {
         match self {
-            Normalisation::Upstream { u_in, length } => format!(
-                "n/n_inf = sum(dt) * U_in * L / (N * A), U_in = {u_in} m/s, L = {length} m (1 in the undisturbed incident stream)"
-            ),
-            Normalisation::PerParticle => "sum(dt) / (N * A) in s/m^2 (no single line injector: no upstream density)".into(),
+            Normalisation::Upstream => {
+                "n/n_inf = sum_i(U_i * L/N * dt_i) / A, U_i the normal injection speed of particle i, L/N its share of the injection line (1 in the undisturbed incident stream)"
+            }
+            Normalisation::PerParticle => "sum(dt) / (N * A) in s/m^2 (no line injector: no upstream density)",
         }
     }
+}
+
+/// Weight w_i = |v0_i · n̂| L / N (m²/s) of particle `init` from a line injector (see the module
+/// docs); `None` for point and CSV injectors.
+pub fn particle_weight(injectors: &[Injector], init: &ParticleInit) -> Option<f64> {
+    let Some(Injector::Line { start, end, count, .. }) = injectors.get(init.injector) else {
+        return None;
+    };
+    let along = end - start;
+    let length = along.norm();
+    let normal = Vec2::new(-along.y, along.x) / length;
+    Some(init.state.vel.dot(&normal).abs() * length / *count as f64)
 }
 
 /// Accumulated residence on the grid: populations 0 (incident) and 1 (reflected).
@@ -71,11 +72,12 @@ impl Normalisation {
 pub struct ConcentrationGrid {
     pub grid: GridSpec,
     pub normalisation: Normalisation,
+    injectors: Vec<Injector>,
     /// Particles added (N).
     pub particles: u64,
-    /// Σ dt per population and cell (s).
+    /// Σ w dt per population and cell (w = 1 for `PerParticle`).
     dt: [Vec<f64>; 2],
-    /// Σ v dt per population and cell (m).
+    /// Σ w v dt per population and cell.
     vdt: [Vec<Vec2>; 2],
 }
 
@@ -89,11 +91,13 @@ pub struct Fields {
 }
 
 impl ConcentrationGrid {
-    pub fn new(grid: GridSpec, normalisation: Normalisation) -> Self {
+    /// An empty grid for a scene with these injectors.
+    pub fn new(grid: GridSpec, injectors: &[Injector]) -> Self {
         let n = grid.nx * grid.ny;
         Self {
             grid,
-            normalisation,
+            normalisation: Normalisation::for_injectors(injectors),
+            injectors: injectors.to_vec(),
             particles: 0,
             dt: [vec![0.0; n], vec![0.0; n]],
             vdt: [vec![Vec2::zeros(); n], vec![Vec2::zeros(); n]],
@@ -103,22 +107,31 @@ impl ConcentrationGrid {
     /// Add one particle's contributions (call in particle order for reproducible sums).
     pub fn add(&mut self, r: &ParticleResult) {
         self.particles += 1;
+        let w = match self.normalisation {
+            Normalisation::Upstream => particle_weight(&self.injectors, &r.init).unwrap_or(0.0),
+            Normalisation::PerParticle => 1.0,
+        };
         for c in &r.residence {
             let p = usize::from(c.population.min(1));
             let i = c.cell as usize;
-            self.dt[p][i] += c.dt;
-            self.vdt[p][i] += Vec2::new(c.vx_dt, c.vy_dt);
+            self.dt[p][i] += w * c.dt;
+            self.vdt[p][i] += w * Vec2::new(c.vx_dt, c.vy_dt);
         }
     }
 
-    /// Factor from Σ dt (s) to the field value.
+    /// Factor from the accumulated Σ w dt to the field value.
     fn scale(&self) -> f64 {
         let (dx, dy) = self.grid.spacing();
-        let per = 1.0 / (self.particles.max(1) as f64 * dx * dy);
         match self.normalisation {
-            Normalisation::Upstream { u_in, length } => per * u_in * length,
-            Normalisation::PerParticle => per,
+            Normalisation::Upstream => 1.0 / (dx * dy),
+            Normalisation::PerParticle => 1.0 / (self.particles.max(1) as f64 * dx * dy),
         }
+    }
+
+    /// Centre of cell (ix, iy) (m).
+    pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
+        let (dx, dy) = self.grid.spacing();
+        (self.grid.min.x + (ix as f64 + 0.5) * dx, self.grid.min.y + (iy as f64 + 0.5) * dy)
     }
 
     fn fields_of(&self, dt: &[f64], vdt: &[Vec2]) -> Fields {

@@ -13,14 +13,14 @@
 use std::path::{Path, PathBuf};
 
 use super::collect::{ParticleResult, Sample};
-use super::concentration::{ConcentrationGrid, Normalisation};
+use super::concentration::ConcentrationGrid;
 use super::summary::Summary;
 use super::vtkhdf::{
     CellBatch, GridLayout, ImageGrid, Provenance, ScalarType, UnstructuredGridWriter, VtkHdfError, write_image_data,
 };
 use super::{RecordError, Recorder};
 use crate::record::collect::GridSpec;
-use crate::scene::Scene;
+use crate::scene::{Injector, Scene};
 use crate::track::{Fate, ImpactEvent};
 use crate::world::World;
 
@@ -221,8 +221,8 @@ pub struct ConcentrationRecorder {
 }
 
 impl ConcentrationRecorder {
-    pub fn new(path: PathBuf, grid: GridSpec, normalisation: Normalisation, provenance: Provenance) -> Self {
-        Self { path, grid: ConcentrationGrid::new(grid, normalisation), provenance }
+    pub fn new(path: PathBuf, grid: GridSpec, injectors: &[Injector], provenance: Provenance) -> Self {
+        Self { path, grid: ConcentrationGrid::new(grid, injectors), provenance }
     }
 }
 
@@ -243,7 +243,7 @@ pub fn write_concentration(path: &Path, c: &ConcentrationGrid, provenance: &Prov
         ("velocity_reflected", 3, &vr),
     ];
     let mut prov = provenance.clone();
-    prov.extra.push(("normalisation".into(), c.normalisation.describe()));
+    prov.extra.push(("normalisation".into(), c.normalisation.describe().into()));
     prov.extra.push(("particles".into(), c.particles.to_string()));
     Ok(write_image_data(path, &image, &arrays, &prov)?)
 }
@@ -261,7 +261,7 @@ impl Recorder for ConcentrationRecorder {
 }
 
 /// The file recorders for the outputs `scene` asks for, writing into `out_dir`.
-pub fn recorders_for(scene: &Scene, world: &World, out_dir: &Path) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
+pub fn recorders_for(scene: &Scene, out_dir: &Path) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
     let prov = provenance(scene);
     let o = &scene.output;
     let mut v: Vec<Box<dyn Recorder>> = Vec::new();
@@ -273,8 +273,7 @@ pub fn recorders_for(scene: &Scene, world: &World, out_dir: &Path) -> Result<Vec
     }
     if let Some(c) = &o.concentration {
         let grid = GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max };
-        let norm = Normalisation::for_injectors(&scene.injectors, &*world.carrier);
-        v.push(Box::new(ConcentrationRecorder::new(out_dir.join(&c.file), grid, norm, prov.clone())));
+        v.push(Box::new(ConcentrationRecorder::new(out_dir.join(&c.file), grid, &scene.injectors, prov.clone())));
     }
     Ok(v)
 }
