@@ -27,6 +27,7 @@
 //! | [`track`] | the loop for one particle: step, contact, impact, restart; ends with a [`track::Fate`] |
 //! | [`record`] | consumers of tracker results: HDF5 writers, concentration grid, run summary |
 //! | [`run`] | the parallel, deterministic run of a whole scene |
+//! | [`accuracy`] | work-precision study of the integrators against a converged reference; S1 collection efficiency |
 //! | [`cli`] | the command-line front end (thin: every command is a library call) |
 //!
 //! Units are SI throughout; angles in radians unless a name says `_deg`.
@@ -34,6 +35,7 @@
 //! Left out of the equations of motion on purpose: pressure-gradient, added-mass and Basset
 //! history forces, all of order ρ/ρ_p ≈ 3·10⁻⁴ for solid particles in a gas.
 
+pub mod accuracy;
 pub mod carrier;
 pub mod cli;
 pub mod impact;
