@@ -130,6 +130,8 @@ pub struct Shot {
     pub steps: u64,
     /// Time of the first contact (s), if any.
     pub hit_time: Option<f64>,
+    /// Normal speed towards the wall at the first contact (m/s), if any.
+    pub normal_speed: Option<f64>,
 }
 
 /// Track the particle injected at offset `b` (m) to its first contact or its end.
@@ -150,6 +152,7 @@ pub fn shoot(world: &World, setup: &EfficiencySetup, b: f64) -> Shot {
         fate: r.outcome.fate,
         steps: r.outcome.steps,
         hit_time: first.map(|e| e.time),
+        normal_speed: first.map(|e| -e.vel_in.dot(&e.normal)),
     }
 }
 
@@ -169,10 +172,35 @@ pub struct Efficiency {
     pub failed: u32,
 }
 
-/// η by bisection on the injection offset, to `rel_tol`·R in the grazing offset.
+/// η by bisection on the injection offset, to `rel_tol`·R in the grazing offset; every
+/// contact the tracker reports counts as a hit ([`efficiency_with`] with no speed threshold).
+pub fn efficiency(world: &World, setup: &EfficiencySetup, rel_tol: f64) -> Efficiency {
+    efficiency_with(world, setup, rel_tol, 0.0)
+}
+
+/// η by bisection on the injection offset, to `rel_tol`·R in the grazing offset; a first
+/// contact counts as a hit only if its normal speed towards the wall is at least
+/// `min_normal_speed` (m/s).
+///
+/// Why a threshold: below Stk = 1/8 the particle on the stagnation line creeps towards the
+/// nose, its gap shrinking like exp(−λt) ([`stagnation_decay_rate`]); it never reaches the
+/// wall, but its gap falls below the tracker's contact tolerance τ after ln(gap/τ)/λ (a few ms)
+/// and the tracker then reports a contact, with normal speed ≈ λτ (~1e-8 m/s in S1). Any τ > 0
+/// does this, and τ = 0 would too once the gap is below the f64 resolution of the position.
+/// (In S1 the reported contact even comes with the particle moving *away* from the wall, at
+/// ~1e-10 m/s.) A real hit near the grazing trajectory arrives with a normal speed that grows
+/// like the square root of the offset from it, so a threshold v_min loses a band of relative
+/// width ~ (v_min/U)² times a factor that grows near Stk = 1/8, where every hit is slow:
+/// v_min = 1e-3 m/s (U = 10 m/s) shifts η by 7.6e-6 at Stk = 0.15, v_min = 1e-6 U by < 1e-9.
+///
 /// If the stagnation-line particle does not hit, η = 0. The upper end starts at 1.5 (R + r)
 /// and is doubled until it misses (at most 8 times).
-pub fn efficiency(world: &World, setup: &EfficiencySetup, rel_tol: f64) -> Efficiency {
+pub fn efficiency_with(
+    world: &World,
+    setup: &EfficiencySetup,
+    rel_tol: f64,
+    min_normal_speed: f64,
+) -> Efficiency {
     let mut shots = 0u32;
     let mut failed = 0u32;
     let mut fire = |b: f64| {
@@ -181,7 +209,7 @@ pub fn efficiency(world: &World, setup: &EfficiencySetup, rel_tol: f64) -> Effic
         if s.fate == Fate::Failed {
             failed += 1;
         }
-        s.hit
+        s.hit && s.normal_speed.unwrap_or(0.0) >= min_normal_speed
     };
     let centre_hit = fire(0.0);
     if !centre_hit {

@@ -12,6 +12,11 @@ use crate::integrate::IntegratorKind;
 use crate::scene::{self, CarrierSpec, ContactRadius, DiameterSpec, Scene};
 use crate::world::World;
 
+/// Least normal speed of a hit in the η sweep, relative to U (see
+/// [`efficiency::efficiency_with`]: the creeping contact on the stagnation line below Stk = 1/8
+/// is not a hit).
+const MIN_HIT_SPEED: f64 = 1e-6;
+
 /// Arguments of `ricochet accuracy`.
 #[derive(Debug, clap::Args)]
 pub struct AccuracyArgs {
@@ -165,7 +170,7 @@ fn sweep(scene: &Scene, args: &AccuracyArgs, path: &std::path::Path) -> CliResul
         sc.particles.diameter = DiameterSpec::Fixed(diameter_for_stokes(stk, rho_p, mu, u, radius));
         let world = World::build(&sc)?;
         let setup = EfficiencySetup::of_scene(&sc, &world)?;
-        let e = efficiency::efficiency(&world, &setup, 1e-9);
+        let e = efficiency::efficiency_with(&world, &setup, 1e-9, MIN_HIT_SPEED * u);
         curve.computed.push((stk, e.eta));
         let mut eta_ref = f64::NAN;
         if k % 2 == 0 {
@@ -177,7 +182,7 @@ fn sweep(scene: &Scene, args: &AccuracyArgs, path: &std::path::Path) -> CliResul
             };
             w.integrator =
                 dopri_setting(args.reference_rtol, &atol_scale(&sc, &w, &init), max_step).kind;
-            eta_ref = efficiency::efficiency(&w, &setup, 1e-11).eta;
+            eta_ref = efficiency::efficiency_with(&w, &setup, 1e-11, MIN_HIT_SPEED * u).eta;
             curve.reference.push((stk, eta_ref));
         }
         println!(
