@@ -152,7 +152,7 @@ fn smooth_trajectory_orders() {
         b.reference
             .measures
             .iter()
-            .all(|m| m.first_impact.map_or(true, |_| m.residence > 4e-3))
+            .all(|m| m.first_impact.is_none() || m.residence > 4e-3)
     );
     let cases = [
         (Method::Euler, 1e-4, 0.85, 1.15),

@@ -110,6 +110,9 @@ pub struct StudyOptions {
     pub check_rtol: f64,
     /// Worker threads for the particle set (1: figures comparable between machines).
     pub threads: usize,
+    /// Each timed run is repeated this many times and the least wall time kept (≥ 1; the
+    /// errors are those of the first run — the runs are deterministic).
+    pub repeats: u32,
     /// Compute the collection-efficiency error (potential-cylinder scenes only).
     pub eta: bool,
     /// Bisection tolerance of the grazing offset, relative to R.
@@ -133,6 +136,7 @@ impl Default for StudyOptions {
             reference_rtol: 1e-12,
             check_rtol: 1e-11,
             threads: 1,
+            repeats: 1,
             eta: false,
             eta_rel_tol: 1e-10,
             probe_time: None,
@@ -489,6 +493,27 @@ pub fn run_setting(
     }
 }
 
+/// [`run_setting`] `repeats` times (≥ 1), keeping the least wall times.
+fn run_repeated(
+    world: &mut World,
+    setting: Setting,
+    inits: &[ParticleInit],
+    probe_time: f64,
+    pool: &rayon::ThreadPool,
+    eta: Option<(&EfficiencySetup, f64)>,
+    repeats: u32,
+) -> Run {
+    let mut best = run_setting(world, setting, inits, probe_time, pool, eta);
+    for _ in 1..repeats.max(1) {
+        let again = run_setting(world, setting, inits, probe_time, pool, eta);
+        best.wall_s = best.wall_s.min(again.wall_s);
+        if let (Some(b), Some(a)) = (best.eta.as_mut(), again.eta) {
+            b.1 = b.1.min(a.1);
+        }
+    }
+    best
+}
+
 /// Distance along body `body` between contact points `a` and `b` (m): the arc `R·|Δφ|` on a
 /// circle, the chord `|a − b|` on other shapes.
 pub fn along_body(scene: &Scene, body: usize, a: &Point2, b: &Point2) -> f64 {
@@ -646,7 +671,7 @@ pub fn study(scene: &Scene, opts: &StudyOptions) -> Result<Study, StudyError> {
                 .collect()
         };
         for s in settings {
-            let run = run_setting(&mut world, s, &inits, probe_time, &pool, eta);
+            let run = run_repeated(&mut world, s, &inits, probe_time, &pool, eta, opts.repeats);
             let errors = if run.failed > 0 {
                 Errors::default()
             } else {

@@ -78,11 +78,73 @@ pub fn work_precision(study: &Study, path: &Path) -> DrawResult {
         study.particles.len(),
         study.reference.setting.parameter
     );
-    let (top, body) = root.split_vertically(40);
-    top.titled(&title, ("sans-serif", 22)).map_err(err)?;
+    let (top, body) = root.split_vertically(70);
+    top.draw_text(&title, &("sans-serif", 22).into_text_style(&top), (20, 8))
+        .map_err(err)?;
+    // One legend for all panels, under the title.
+    let mut x = 20;
+    for m in Method::ALL {
+        if !study.points.iter().any(|p| p.setting.method == m) {
+            continue;
+        }
+        let style = ShapeStyle::from(&color(m)).stroke_width(3);
+        top.draw(&PathElement::new(vec![(x, 50), (x + 30, 50)], style))
+            .map_err(err)?;
+        top.draw_text(
+            m.name(),
+            &("sans-serif", 17).into_text_style(&top),
+            (x + 36, 41),
+        )
+        .map_err(err)?;
+        x += 150;
+    }
+    let grey = ShapeStyle::from(&RGBColor(90, 90, 90)).stroke_width(1);
+    top.draw(&PathElement::new(vec![(x, 50), (x + 10, 50)], grey))
+        .map_err(err)?;
+    top.draw(&PathElement::new(vec![(x + 16, 50), (x + 26, 50)], grey))
+        .map_err(err)?;
+    let label = format!(
+        "reference self-difference (dopri5 rtol {:.0e} vs {:.0e}); unstable settings not drawn",
+        study.check_rtol, study.reference.setting.parameter
+    );
+    top.draw_text(
+        &label,
+        &("sans-serif", 17).into_text_style(&top),
+        (x + 36, 41),
+    )
+    .map_err(err)?;
     let areas = body.split_evenly((2, 2));
     for (panel, area) in panels.iter().zip(areas.iter()) {
         draw_panel(study, panel, area).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if panels.len() < 4 {
+        let notes = [
+            format!(
+                "fixed steps h = h0·2^-k, h0 = {:.3e} s (body size / speed)",
+                study.h0
+            ),
+            "dopri5: rtol 1e-3 … ladder end, atol = scene atol/rtol × rtol".to_string(),
+            format!(
+                "errors: median over the {} particles, vs dopri5 rtol {:.0e}",
+                study.particles.len(),
+                study.reference.setting.parameter
+            ),
+            format!(
+                "probe time {:.3e} s after injection (half the median residence)",
+                study.probe_time
+            ),
+            "settings with a failed particle (unstable step) are not drawn".to_string(),
+            "dashed: the reference against a run at 10× its tolerance, 2× its step".to_string(),
+        ];
+        let area = &areas[3];
+        for (k, line) in notes.iter().enumerate() {
+            area.draw_text(
+                line,
+                &("sans-serif", 16).into_text_style(area),
+                (40, 60 + 28 * k as i32),
+            )
+            .map_err(err)?;
+        }
     }
     root.present().map_err(err)?;
     Ok(())
@@ -158,9 +220,7 @@ where
         let style = ShapeStyle::from(&col).stroke_width(2);
         chart
             .draw_series(LineSeries::new(line.iter().copied(), style))
-            .map_err(e)?
-            .label(m.name())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            .map_err(e)?;
         chart
             .draw_series(line.iter().map(|&p| Circle::new(p, 3, col.filled())))
             .map_err(e)?;
@@ -178,7 +238,7 @@ where
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(SeriesLabelPosition::LowerLeft)
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .label_font(("sans-serif", 13))

@@ -34,6 +34,10 @@ pub struct AccuracyArgs {
     /// Worker threads for each particle-set run (1 keeps the wall times comparable).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: u32,
+    /// Repeat every timed run this many times and keep the least wall time (for a loaded
+    /// machine).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub repeats: u32,
     /// Integrators, comma-separated (euler, rk4, dopri5, exponential).
     #[arg(
         long,
@@ -107,6 +111,7 @@ pub fn run(args: &AccuracyArgs) -> CliResult {
         reference_rtol: args.reference_rtol,
         check_rtol: args.reference_rtol * 10.0,
         threads: args.threads as usize,
+        repeats: args.repeats,
         eta: args.eta.unwrap_or(default_eta),
         ..StudyOptions::default()
     };
