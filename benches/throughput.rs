@@ -40,11 +40,7 @@ fn options(threads: usize) -> RunOptions {
         progress: Progress::Quiet,
         interrupt: Arc::new(AtomicBool::new(false)),
         chunk: 512,
-        collect: CollectSpec {
-            sampling: None,
-            impacts: false,
-            grid: None,
-        },
+        collect: CollectSpec { sampling: None, impacts: false, grid: None },
         scene_name: "bench".into(),
     }
 }
@@ -56,26 +52,15 @@ fn bench_scene(c: &mut Criterion, name: &str, path: &str, n: usize) {
     g.sample_size(10);
     g.throughput(Throughput::Elements(probe.impacts.total));
     for threads in [1, 2] {
-        g.bench_with_input(
-            BenchmarkId::from_parameter(format!("{threads}_threads")),
-            &threads,
-            |b, &t| {
-                b.iter(|| {
-                    run(&world, &options(t), Vec::new())
-                        .expect("run")
-                        .impacts
-                        .total
-                })
-            },
-        );
+        g.bench_with_input(BenchmarkId::from_parameter(format!("{threads}_threads")), &threads, |b, &t| {
+            b.iter(|| run(&world, &options(t), Vec::new()).expect("run").impacts.total)
+        });
     }
     g.finish();
     let mut g = c.benchmark_group(format!("{name}_steps"));
     g.sample_size(10);
     g.throughput(Throughput::Elements(probe.steps));
-    g.bench_function("1_thread", |b| {
-        b.iter(|| run(&world, &options(1), Vec::new()).expect("run").steps)
-    });
+    g.bench_function("1_thread", |b| b.iter(|| run(&world, &options(1), Vec::new()).expect("run").steps));
     g.finish();
 }
 

@@ -166,12 +166,7 @@ impl PathSegment for StepPath<'_> {
 }
 
 /// Track one particle to its fate in `world` with dynamics `rhs`.
-pub fn track_particle<R: Rhs, O: Observer>(
-    world: &World,
-    rhs: &R,
-    init: &ParticleInit,
-    obs: &mut O,
-) -> Outcome {
+pub fn track_particle<R: Rhs, O: Observer>(world: &World, rhs: &R, init: &ParticleInit, obs: &mut O) -> Outcome {
     obs.start(init);
     let mut state = init.state;
     let radius = init.props.radius();
@@ -182,49 +177,20 @@ pub fn track_particle<R: Rhs, O: Observer>(
     let tol = world.limits.contact_tolerance * radius;
     let finish = |obs: &mut O, fate: Fate, last: ParticleState, impacts: u32, steps: u64| {
         obs.end(fate, &last);
-        Outcome {
-            fate,
-            last,
-            impacts,
-            steps,
-        }
+        Outcome { fate, last, impacts, steps }
     };
 
     // Injection checks: a particle that cannot be tracked gets the fate `Rejected`.
     if !state.is_finite() || !radius.is_finite() {
-        return finish(
-            obs,
-            Fate::Rejected {
-                reason: RejectReason::NonFinite,
-            },
-            state,
-            0,
-            0,
-        );
+        return finish(obs, Fate::Rejected { reason: RejectReason::NonFinite }, state, 0, 0);
     }
     if !world.in_domain(&state.pos) {
-        return finish(
-            obs,
-            Fate::Rejected {
-                reason: RejectReason::OutsideDomain,
-            },
-            state,
-            0,
-            0,
-        );
+        return finish(obs, Fate::Rejected { reason: RejectReason::OutsideDomain }, state, 0, 0);
     }
     if let Some(p) = world.walls.nearest(&state.pos, contact_radius + tol)
         && p.distance < contact_radius - tol
     {
-        return finish(
-            obs,
-            Fate::Rejected {
-                reason: RejectReason::InsideBody(p.body),
-            },
-            state,
-            0,
-            0,
-        );
+        return finish(obs, Fate::Rejected { reason: RejectReason::InsideBody(p.body) }, state, 0, 0);
     }
 
     let t_end = state.t + world.limits.max_time;
@@ -248,20 +214,12 @@ pub fn track_particle<R: Rhs, O: Observer>(
         let contact = world.walls.first_contact(&path, contact_radius, tol);
         let theta_limit = contact.map_or(1.0, |c| c.theta);
         if let Some((theta, side)) = first_exit(world, &path, theta_limit) {
-            obs.segment(&Segment {
-                step: &step,
-                theta_end: theta,
-                impacts_before: impacts,
-            });
+            obs.segment(&Segment { step: &step, theta_end: theta, impacts_before: impacts });
             let last = ParticleState::from_vec(step.t0 + theta * step.h(), &step.at(theta));
             return finish(obs, Fate::Exited { side }, last, impacts, steps);
         }
         let Some(c) = contact else {
-            obs.segment(&Segment {
-                step: &step,
-                theta_end: 1.0,
-                impacts_before: impacts,
-            });
+            obs.segment(&Segment { step: &step, theta_end: 1.0, impacts_before: impacts });
             y = step.y1;
             state = ParticleState::from_vec(step.t1, &y);
             continue;
@@ -269,11 +227,7 @@ pub fn track_particle<R: Rhs, O: Observer>(
 
         // Go to the contact exactly; the centre is put at distance `contact_radius` from the
         // contact point along the normal (removes the root finder's residual, ≤ tol).
-        obs.segment(&Segment {
-            step: &step,
-            theta_end: c.theta,
-            impacts_before: impacts,
-        });
+        obs.segment(&Segment { step: &step, theta_end: c.theta, impacts_before: impacts });
         let yc = step.at(c.theta);
         let before = ParticleState {
             t: step.t0 + c.theta * step.h(),
@@ -282,19 +236,8 @@ pub fn track_particle<R: Rhs, O: Observer>(
             omega: yc[4],
         };
         let body = &world.bodies[c.body];
-        let Collision { vel, omega, record } = impact::collide(
-            &body.model,
-            &body.material,
-            before.vel,
-            before.omega,
-            c.normal,
-            radius,
-        );
-        let after = ParticleState {
-            vel,
-            omega,
-            ..before
-        };
+        let Collision { vel, omega, record } = impact::collide(&body.model, &body.material, before.vel, before.omega, c.normal, radius);
+        let after = ParticleState { vel, omega, ..before };
         impacts += 1;
         let event = ImpactEvent {
             particle: init.id,

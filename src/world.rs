@@ -48,10 +48,7 @@ impl World {
     /// Build the world for `scene`.
     pub fn build(scene: &Scene) -> Result<Self, WorldError> {
         let path = scene.source.path.display().to_string();
-        let carrier = build_carrier(scene).map_err(|message| WorldError::Carrier {
-            path: path.clone(),
-            message,
-        })?;
+        let carrier = build_carrier(scene).map_err(|message| WorldError::Carrier { path: path.clone(), message })?;
         Self::with_carrier(scene, carrier)
     }
 
@@ -85,48 +82,24 @@ impl World {
 
     /// Whether `p` is inside the domain box (boundary included).
     pub fn in_domain(&self, p: &Point2) -> bool {
-        p.x >= self.domain.min.x
-            && p.x <= self.domain.max.x
-            && p.y >= self.domain.min.y
-            && p.y <= self.domain.max.y
+        p.x >= self.domain.min.x && p.x <= self.domain.max.x && p.y >= self.domain.min.y && p.y <= self.domain.max.y
     }
 }
 
 fn build_carrier(scene: &Scene) -> Result<Arc<dyn CarrierField>, String> {
     let g = scene.gas;
     Ok(match &scene.carrier {
-        CarrierSpec::Uniform { velocity } => Arc::new(Uniform {
-            velocity: *velocity,
-            density: g.density,
-            viscosity: g.viscosity,
-        }),
-        CarrierSpec::PotentialCylinder {
-            centre,
-            radius,
-            free_stream,
-        } => Arc::new(PotentialCylinder {
+        CarrierSpec::Uniform { velocity } => Arc::new(Uniform { velocity: *velocity, density: g.density, viscosity: g.viscosity }),
+        CarrierSpec::PotentialCylinder { centre, radius, free_stream } => Arc::new(PotentialCylinder {
             centre: *centre,
             radius: *radius,
             free_stream: *free_stream,
             density: g.density,
             viscosity: g.viscosity,
         }),
-        CarrierSpec::Stagnation {
-            origin,
-            normal,
-            strain_rate,
-        } => Arc::new(Stagnation::new(
-            *origin,
-            *normal,
-            *strain_rate,
-            g.density,
-            g.viscosity,
-        )),
+        CarrierSpec::Stagnation { origin, normal, strain_rate } => Arc::new(Stagnation::new(*origin, *normal, *strain_rate, g.density, g.viscosity)),
         CarrierSpec::Grid { path, .. } => {
-            return Err(format!(
-                "gridded carrier fields ({}) are not supported by this build yet",
-                path.display()
-            ));
+            return Err(format!("gridded carrier fields ({}) are not supported by this build yet", path.display()));
         }
     })
 }

@@ -28,10 +28,7 @@ pub struct GridSpec {
 impl GridSpec {
     /// Cell size (m).
     pub fn spacing(&self) -> (f64, f64) {
-        (
-            (self.max.x - self.min.x) / self.nx as f64,
-            (self.max.y - self.min.y) / self.ny as f64,
-        )
+        ((self.max.x - self.min.x) / self.nx as f64, (self.max.y - self.min.y) / self.ny as f64)
     }
 
     /// Index `iy * nx + ix` of the cell that holds `p`, if inside.
@@ -110,9 +107,7 @@ impl Collector {
     /// The result of the particle just tracked.
     pub fn finish(self, outcome: Outcome) -> ParticleResult {
         ParticleResult {
-            init: self
-                .init
-                .expect("start() is called before the result is taken"),
+            init: self.init.expect("start() is called before the result is taken"),
             outcome,
             samples: self.samples,
             impacts: self.impacts,
@@ -143,22 +138,14 @@ impl Collector {
         for k in 0..n {
             let theta = seg.theta_end * (k as f64 + 0.5) / n as f64;
             let y = step.at(theta);
-            let Some(cell) = grid.cell(&Point2::new(y[0], y[1])) else {
-                continue;
-            };
+            let Some(cell) = grid.cell(&Point2::new(y[0], y[1])) else { continue };
             match self.residence.last_mut() {
                 Some(r) if r.cell == cell && r.population == population => {
                     r.dt += dt;
                     r.vx_dt += y[2] * dt;
                     r.vy_dt += y[3] * dt;
                 }
-                _ => self.residence.push(Residence {
-                    cell,
-                    population,
-                    dt,
-                    vx_dt: y[2] * dt,
-                    vy_dt: y[3] * dt,
-                }),
+                _ => self.residence.push(Residence { cell, population, dt, vx_dt: y[2] * dt, vy_dt: y[3] * dt }),
             }
         }
     }
@@ -199,10 +186,7 @@ impl Observer for Collector {
                 let t_end = seg.t_end();
                 while self.next_sample_t <= t_end {
                     let theta = (self.next_sample_t - seg.step.t0) / seg.step.h();
-                    let s = ParticleState::from_vec(
-                        self.next_sample_t,
-                        &seg.step.at(theta.clamp(0.0, 1.0)),
-                    );
+                    let s = ParticleState::from_vec(self.next_sample_t, &seg.step.at(theta.clamp(0.0, 1.0)));
                     self.push_sample(s, seg.impacts_before);
                     self.next_sample_t += dt;
                 }

@@ -24,17 +24,10 @@ pub trait Recorder: Send {
     /// Consume a chunk of finished particles (in id order, contiguous).
     fn write(&mut self, world: &World, results: &[ParticleResult]) -> Result<(), RecordError>;
     /// Finish: complete the file(s) and move them into place. Returns (kind, path) of what was written.
-    fn finish(
-        self: Box<Self>,
-        world: &World,
-        summary: &Summary,
-    ) -> Result<Vec<(String, PathBuf)>, RecordError>;
+    fn finish(self: Box<Self>, world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError>;
 }
 
 /// The recorders for the outputs `scene` asks for, writing into `out_dir`.
-pub fn recorders_for(
-    _scene: &crate::scene::Scene,
-    _out_dir: &std::path::Path,
-) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
+pub fn recorders_for(_scene: &crate::scene::Scene, _out_dir: &std::path::Path) -> Result<Vec<Box<dyn Recorder>>, RecordError> {
     Ok(Vec::new())
 }

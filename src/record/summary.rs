@@ -46,12 +46,7 @@ pub struct FateCounts {
 impl FateCounts {
     /// Sum of all fates; equals `particles.injected`.
     pub fn total(&self) -> u64 {
-        self.exited
-            + self.deposited
-            + self.timed_out
-            + self.max_impacts
-            + self.rejected
-            + self.failed
+        self.exited + self.deposited + self.timed_out + self.max_impacts + self.rejected + self.failed
     }
 }
 
@@ -87,10 +82,7 @@ impl Summary {
         Self {
             program: format!("ricochet {}", env!("CARGO_PKG_VERSION")),
             scene: scene.to_string(),
-            particles: ParticleCounts {
-                planned,
-                ..Default::default()
-            },
+            particles: ParticleCounts { planned, ..Default::default() },
             threads,
             ..Default::default()
         }
@@ -108,11 +100,7 @@ impl Summary {
         }
         self.impacts.total += u64::from(o.impacts);
         for e in &r.impacts {
-            *self
-                .impacts
-                .per_body
-                .entry(world.bodies[e.body].name.clone())
-                .or_default() += 1;
+            *self.impacts.per_body.entry(world.bodies[e.body].name.clone()).or_default() += 1;
         }
         self.steps += o.steps;
         let f = &mut self.fates;
@@ -123,9 +111,7 @@ impl Summary {
             }
             Fate::Deposited { body } => {
                 f.deposited += 1;
-                *f.deposited_by_body
-                    .entry(world.bodies[body].name.clone())
-                    .or_default() += 1;
+                *f.deposited_by_body.entry(world.bodies[body].name.clone()).or_default() += 1;
             }
             Fate::TimedOut => f.timed_out += 1,
             Fate::MaxImpacts => f.max_impacts += 1,
@@ -163,11 +149,7 @@ impl Summary {
             s,
             "particles  {} injected{}, {} hit a body ({} more than once)",
             self.particles.injected,
-            if self.interrupted {
-                format!(" of {} planned (interrupted)", self.particles.planned)
-            } else {
-                String::new()
-            },
+            if self.interrupted { format!(" of {} planned (interrupted)", self.particles.planned) } else { String::new() },
             self.particles.hit,
             self.impacts.particles_with_repeat_impacts
         );
@@ -192,11 +174,7 @@ impl Summary {
         let _ = writeln!(
             s,
             "timing     {:.3} s wall on {} thread(s): {:.3e} impacts/s, {:.3e} particles/s, {:.3e} steps/s",
-            self.timing.wall_s,
-            self.threads,
-            self.timing.impacts_per_s,
-            self.timing.particles_per_s,
-            self.timing.steps_per_s
+            self.timing.wall_s, self.threads, self.timing.impacts_per_s, self.timing.particles_per_s, self.timing.steps_per_s
         );
         for (k, p) in &self.outputs {
             let _ = writeln!(s, "output     {k}: {p}");
