@@ -49,7 +49,9 @@ pub enum RejectReason {
 pub enum Fate {
     /// Left the domain through `side`.
     Exited { side: Side },
-    /// Came to rest on `body`: its rebound normal speed was below the resting threshold.
+    /// Came to rest on `body`: its rebound normal speed was at most the resting threshold
+    /// (`limits.rest_speed`), or it reached the wall with a normal speed no larger than that
+    /// (crept onto it: no impact is recorded then).
     Deposited { body: usize },
     /// Reached the scene's maximum particle time.
     TimedOut,
@@ -330,6 +332,12 @@ pub fn track_particle<R: Rhs, O: Observer>(
             vel: Vec2::new(yc[2], yc[3]),
             omega: yc[4],
         };
+        // A particle that reaches the wall's tolerance band with a normal speed no larger than
+        // the resting threshold has crept onto it rather than hit it (e.g. the stagnation-line
+        // particle below Stk = 1/8, whose gap only decays exponentially): no impact, it rests.
+        if -before.vel.dot(&c.normal) <= world.limits.rest_speed {
+            return finish(obs, Fate::Deposited { body: c.body }, before, impacts, steps);
+        }
         let body = &world.bodies[c.body];
         let Collision { vel, omega, record } = impact::collide(
             &body.model,

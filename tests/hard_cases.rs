@@ -904,7 +904,11 @@ fn nan_and_infinite_values_are_rejected_naming_the_key() {
             "injectors[0].start[1]",
         ),
         ("rtol = 1e-6", "rtol = nan", "integrator.rtol"),
-        ("max_step = 1e-4", "max_step = inf", "integrator.max_step"),
+        (
+            "atol_spin = 1.0 ",
+            "max_step = inf\natol_spin = 1.0 ",
+            "integrator.max_step",
+        ),
         ("max_time = 0.5", "max_time = nan", "limits.max_time"),
         ("rest_speed = 1e-3", "rest_speed = inf", "limits.rest_speed"),
     ];

@@ -176,13 +176,14 @@ fn no_hit_below_the_critical_stokes_number_and_hits_just_above() {
 }
 
 #[test]
-fn stagnation_line_particle_below_the_critical_stokes_number_creeps_and_does_not_hit_before_the_tolerance()
+fn stagnation_line_particle_below_the_critical_stokes_number_creeps_and_never_hits()
  {
     // On y0 = 0 at Stk < 1/8 the gap to the nose decays like exp(−λ t) with the slow root
     // λ = (1 − sqrt(1 − 8 Stk)) / (2τ_p) (efficiency::stagnation_decay_rate): it never reaches
-    // the wall. The tracker sees a contact once the gap is below its tolerance
-    // τ = contact_tolerance · r; it must not see one earlier, and with a max_time that ends
-    // before the gap reaches τ the particle times out outside the wall.
+    // the wall. Once the gap is below the contact tolerance τ = contact_tolerance · r the
+    // particle is at the wall, but creeping: the tracker must record no impact (it rests,
+    // deposited without impact), and not earlier than the analytic decay allows; with a
+    // max_time that ends before the gap reaches τ the particle times out outside the wall.
     for stk in [0.1, 0.12] {
         let lam = stagnation_decay_rate(stk, U, R).unwrap();
         let (mut sc, world, setup) = s1_at(stk, None);
@@ -211,23 +212,19 @@ fn stagnation_line_particle_below_the_critical_stokes_number_creeps_and_does_not
         );
         // When the gap reaches τ (predicted from the analytic decay).
         let t_tol = b.state.t + (gap(&b) / tol).ln() / lam;
-        if let Some(hit) = r.impacts.first() {
-            // What the tracker does today (see efficiency_with): a "contact" once the gap is
-            // below τ, at creeping normal speed ≈ λτ.
-            let vn = -hit.vel_in.dot(&hit.normal);
-            eprintln!(
-                "Stk {stk}: contact reported at t = {:.5} s (gap reaches τ = {tol:.2e} m at {t_tol:.5} s), normal speed {vn:.2e} m/s, fate {:?}",
-                hit.time, r.outcome.fate
-            );
-            assert!(
-                hit.time > t_tol - 0.1 / lam,
-                "Stk {stk}: contact at {} s before the gap reached τ ({t_tol} s)",
-                hit.time
-            );
-            assert!(
-                vn < 100.0 * lam * tol,
-                "Stk {stk}: normal speed {vn} m/s is not a creep"
-            );
+        // No impact, ever: the particle reaches the tolerance band creeping (normal speed
+        // ≈ λτ, far below the resting threshold), so the tracker records no hit; it ends
+        // deposited without impact, and not before the gap has really decayed to τ.
+        assert!(r.impacts.is_empty(), "Stk {stk}: the tracker reported a hit on the stagnation line: {:?}", r.impacts[0]);
+        assert_eq!(r.outcome.impacts, 0);
+        match r.outcome.fate {
+            Fate::Deposited { .. } => assert!(
+                r.outcome.last.t > t_tol - 0.1 / lam,
+                "Stk {stk}: at the wall at {} s, before the gap reached τ ({t_tol} s)",
+                r.outcome.last.t
+            ),
+            Fate::TimedOut => {}
+            other => panic!("Stk {stk}: fate {other:?}"),
         }
         // Scene setting: max_time before the gap reaches τ ⇒ TimedOut, outside the wall.
         sc.limits.max_time = t_tol - 1.0 / lam;

@@ -40,6 +40,9 @@ pub struct FateCounts {
     pub failed: u64,
     pub exited_by_side: BTreeMap<String, u64>,
     pub deposited_by_body: BTreeMap<String, u64>,
+    /// Deposited particles that reached the wall creeping (normal speed ≤ the resting
+    /// threshold) without any impact.
+    pub deposited_without_impact: u64,
     pub rejected_by_reason: BTreeMap<String, u64>,
 }
 
@@ -111,6 +114,9 @@ impl Summary {
             }
             Fate::Deposited { body } => {
                 f.deposited += 1;
+                if o.impacts == 0 {
+                    f.deposited_without_impact += 1;
+                }
                 *f.deposited_by_body.entry(world.bodies[body].name.clone()).or_default() += 1;
             }
             Fate::TimedOut => f.timed_out += 1,
