@@ -744,6 +744,8 @@ max_time = 1.0
                 let (_, y) = f.centre(ix, iy);
                 let v = f.incident[iy * 40 + ix];
                 if y.abs() < 0.05 {
+                    // The collector's residence is exact for the polyline path: every cell.
+                    assert!((v - 1.0).abs() < 1e-9, "cell ({ix}, {iy}): n/n∞ = {v}");
                     inside += v;
                     cells += 1;
                 } else {
@@ -752,10 +754,8 @@ max_time = 1.0
                 assert_eq!(f.reflected[iy * 40 + ix], 0.0);
             }
         }
-        // The block mean is exact up to the collector's sub-sampling at the two ends of the
-        // block (≤ half a cell of 40 per particle): within 2.5 %.
         let mean = inside / cells as f64;
-        assert!((mean - 1.0).abs() < 0.025, "mean n/n∞ = {mean}");
+        assert!((mean - 1.0).abs() < 1e-9, "mean n/n∞ = {mean}");
     }
 
     #[test]

@@ -119,6 +119,10 @@ impl Collector {
         self.samples.push(Sample { state, impacts });
     }
 
+    /// Residence of the segment's path in the grid cells. The path is followed through its
+    /// dense output in sub-chords of at most half a cell, and each sub-chord is split exactly at
+    /// the cell faces it crosses (a 2-D DDA walk), its time shared in proportion to length: the
+    /// residence of the polyline is exact, so evenly spaced particles leave no sampling stripes.
     fn accumulate(&mut self, seg: &Segment<'_>) {
         let Some(grid) = self.spec.grid else { return };
         let step = seg.step;
@@ -126,7 +130,6 @@ impl Collector {
         if duration <= 0.0 {
             return;
         }
-        // Sub-sample so that the particle moves at most half a cell between samples.
         let (dx, dy) = grid.spacing();
         let h_cell = 0.5 * dx.min(dy);
         let y0 = step.kinematics_at(0.0);
@@ -135,18 +138,66 @@ impl Collector {
         let n = ((speed * duration / h_cell).ceil() as usize).clamp(1, 100_000);
         let dt = duration / n as f64;
         let population = u8::from(seg.impacts_before > 0);
-        for k in 0..n {
-            let theta = seg.theta_end * (k as f64 + 0.5) / n as f64;
-            let y = step.kinematics_at(theta);
-            let Some(cell) = grid.cell(&Point2::new(y[0], y[1])) else { continue };
-            match self.residence.last_mut() {
-                Some(r) if r.cell == cell && r.population == population => {
-                    r.dt += dt;
-                    r.vx_dt += y[2] * dt;
-                    r.vy_dt += y[3] * dt;
-                }
-                _ => self.residence.push(Residence { cell, population, dt, vx_dt: y[2] * dt, vy_dt: y[3] * dt }),
+        let mut a = y0;
+        for k in 1..=n {
+            let b = step.kinematics_at(seg.theta_end * k as f64 / n as f64);
+            self.deposit_chord(&grid, &a, &b, dt, population);
+            a = b;
+        }
+    }
+
+    /// Share `dt` of the chord from `a` to `b` (each `[x, y, v_x, v_y]`) among the cells it
+    /// crosses, in proportion to the length inside each (velocity interpolated linearly).
+    fn deposit_chord(&mut self, grid: &GridSpec, a: &[f64; 4], b: &[f64; 4], dt: f64, population: u8) {
+        let (dx, dy) = grid.spacing();
+        let (ax, ay) = ((a[0] - grid.min.x) / dx, (a[1] - grid.min.y) / dy);
+        let (ddx, ddy) = ((b[0] - a[0]) / dx, (b[1] - a[1]) / dy);
+        if !(ax.is_finite() && ay.is_finite() && ddx.is_finite() && ddy.is_finite()) {
+            return;
+        }
+        let (mut ix, mut iy) = (ax.floor() as i64, ay.floor() as i64);
+        // Parameter of the next vertical / horizontal cell face, and the parameter per cell.
+        let face = |start: f64, d: f64, i: i64| -> (f64, f64) {
+            if d > 0.0 {
+                (((i + 1) as f64 - start) / d, 1.0 / d)
+            } else if d < 0.0 {
+                ((i as f64 - start) / d, -1.0 / d)
+            } else {
+                (f64::INFINITY, f64::INFINITY)
             }
+        };
+        let (mut next_x, step_x) = face(ax, ddx, ix);
+        let (mut next_y, step_y) = face(ay, ddy, iy);
+        let mut s0 = 0.0;
+        // A chord of at most half a cell crosses at most three cells; the bound guards
+        // against pathological input.
+        for _ in 0..16 {
+            let s1 = next_x.min(next_y).min(1.0);
+            if s1 > s0 && ix >= 0 && iy >= 0 && (ix as usize) < grid.nx && (iy as usize) < grid.ny {
+                let w = dt * (s1 - s0);
+                let sm = 0.5 * (s0 + s1);
+                let (vx, vy) = (a[2] + (b[2] - a[2]) * sm, a[3] + (b[3] - a[3]) * sm);
+                let cell = (iy as usize * grid.nx + ix as usize) as u32;
+                match self.residence.last_mut() {
+                    Some(r) if r.cell == cell && r.population == population => {
+                        r.dt += w;
+                        r.vx_dt += vx * w;
+                        r.vy_dt += vy * w;
+                    }
+                    _ => self.residence.push(Residence { cell, population, dt: w, vx_dt: vx * w, vy_dt: vy * w }),
+                }
+            }
+            if s1 >= 1.0 {
+                break;
+            }
+            if next_x <= next_y {
+                ix += if ddx > 0.0 { 1 } else { -1 };
+                next_x += step_x;
+            } else {
+                iy += if ddy > 0.0 { 1 } else { -1 };
+                next_y += step_y;
+            }
+            s0 = s1;
         }
     }
 }
@@ -213,5 +264,33 @@ impl Observer for Collector {
                 self.push_sample(*last, n);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid() -> GridSpec {
+        GridSpec { nx: 4, ny: 4, min: Point2::new(0.0, 0.0), max: Point2::new(4.0, 4.0) }
+    }
+
+    #[test]
+    fn a_chord_shares_its_time_among_the_cells_by_length() {
+        let mut c = Collector::new(CollectSpec { sampling: None, impacts: false, grid: Some(grid()) });
+        // From (0.5, 0.5) to (2.5, 1.5): crosses x = 1 at s = 1/4, y = 1 at s = 1/2, x = 2 at 3/4.
+        c.deposit_chord(&grid(), &[0.5, 0.5, 2.0, 1.0], &[2.5, 1.5, 2.0, 1.0], 8.0, 0);
+        let got: Vec<(u32, f64)> = c.residence.iter().map(|r| (r.cell, r.dt)).collect();
+        assert_eq!(got, vec![(0, 2.0), (1, 2.0), (5, 2.0), (6, 2.0)]);
+        assert!(c.residence.iter().all(|r| (r.vx_dt - 2.0 * r.dt).abs() < 1e-12 && (r.vy_dt - r.dt).abs() < 1e-12));
+    }
+
+    #[test]
+    fn the_parts_of_a_chord_outside_the_grid_are_dropped() {
+        let mut c = Collector::new(CollectSpec { sampling: None, impacts: false, grid: Some(grid()) });
+        // From x = -1 to x = 1 along y = 0.5: half the chord is outside.
+        c.deposit_chord(&grid(), &[-1.0, 0.5, 1.0, 0.0], &[1.0, 0.5, 1.0, 0.0], 2.0, 1);
+        let got: Vec<(u32, u8, f64)> = c.residence.iter().map(|r| (r.cell, r.population, r.dt)).collect();
+        assert_eq!(got, vec![(0, 1, 1.0)]);
     }
 }
