@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::collect::ParticleResult;
-use crate::track::{Fate, RejectReason};
+use crate::track::{FailReason, Fate, RejectReason};
 use crate::world::World;
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -44,6 +44,8 @@ pub struct FateCounts {
     /// threshold) without any impact.
     pub deposited_without_impact: u64,
     pub rejected_by_reason: BTreeMap<String, u64>,
+    /// Why the integrator failed, with what to change.
+    pub failed_by_reason: BTreeMap<String, u64>,
 }
 
 impl FateCounts {
@@ -130,7 +132,18 @@ impl Summary {
                 };
                 *f.rejected_by_reason.entry(why).or_default() += 1;
             }
-            Fate::Failed => f.failed += 1,
+            Fate::Failed => {
+                f.failed += 1;
+                let why = match o.failure {
+                    Some(FailReason::TooStiff { limit, .. }) => format!(
+                        "step beyond the explicit stability limit (lambda_v h > {limit}): use method = \"exponential\" or \"dopri5\", or a smaller step"
+                    ),
+                    Some(FailReason::NonFinite) => "non-finite state: use a smaller step or tolerance".to_string(),
+                    Some(FailReason::StepSizeUnderflow) => "step size underflow: loosen the tolerances or check the scene".to_string(),
+                    Some(FailReason::InvalidParameter) | None => "invalid integrator parameter".to_string(),
+                };
+                *f.failed_by_reason.entry(why).or_default() += 1;
+            }
         }
     }
 
@@ -176,6 +189,9 @@ impl Summary {
         );
         for (why, n) in &f.rejected_by_reason {
             let _ = writeln!(s, "             rejected, {why}: {n}");
+        }
+        for (why, n) in &f.failed_by_reason {
+            let _ = writeln!(s, "             failed, {why}: {n}");
         }
         let _ = writeln!(
             s,
