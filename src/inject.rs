@@ -42,7 +42,12 @@ impl Injection {
             n += injector_count(inj) as u64;
         }
         starts.push(n);
-        Self { injectors: injectors.to_vec(), particles: particles.clone(), seed, starts }
+        Self {
+            injectors: injectors.to_vec(),
+            particles: *particles,
+            seed,
+            starts,
+        }
     }
 
     /// Number of particles all injectors release.
@@ -57,7 +62,8 @@ impl Injection {
     /// The per-particle random stream of particle `id`.
     pub fn rng(&self, id: u64) -> Pcg64 {
         // PCG streams: the stream selector must be odd internally; Pcg64::new takes care of it.
-        let state = splitmix64(self.seed) as u128 | ((splitmix64(self.seed ^ 0x9e37_79b9_7f4a_7c15) as u128) << 64);
+        let state = splitmix64(self.seed) as u128
+            | ((splitmix64(self.seed ^ 0x9e37_79b9_7f4a_7c15) as u128) << 64);
         Pcg64::new(state, id as u128)
     }
 
@@ -73,7 +79,13 @@ impl Injection {
         let mut rng = self.rng(id);
         let inj = &self.injectors[k];
         let (pos, velocity_spec, csv) = match inj {
-            Injector::Line { start, end, count, spacing, velocity } => {
+            Injector::Line {
+                start,
+                end,
+                count,
+                spacing,
+                velocity,
+            } => {
                 let s = match spacing {
                     Spacing::Even => (local as f64 + 0.5) / *count as f64,
                     Spacing::Random => rng.random::<f64>(),
@@ -92,14 +104,25 @@ impl Injection {
         };
         let (vel, omega) = match (velocity_spec, csv) {
             (_, Some(row)) => (Vec2::new(row.vx, row.vy), row.omega),
-            (Some(v), None) => (draw_velocity(&v, &pos, carrier, &mut rng), self.particles.initial_spin),
+            (Some(v), None) => (
+                draw_velocity(&v, &pos, carrier, &mut rng),
+                self.particles.initial_spin,
+            ),
             (None, None) => unreachable!("every injector kind gives a velocity"),
         };
         ParticleInit {
             id,
             injector: k,
-            props: ParticleProps { diameter, density: self.particles.density },
-            state: ParticleState { t: 0.0, pos, vel, omega },
+            props: ParticleProps {
+                diameter,
+                density: self.particles.density,
+            },
+            state: ParticleState {
+                t: 0.0,
+                pos,
+                vel,
+                omega,
+            },
         }
     }
 }
@@ -115,7 +138,12 @@ fn draw_diameter(spec: &DiameterSpec, rng: &mut Pcg64) -> f64 {
     match *spec {
         DiameterSpec::Fixed(d) => d,
         DiameterSpec::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
-        DiameterSpec::LogNormal { median, sigma_g, min, max } => {
+        DiameterSpec::LogNormal {
+            median,
+            sigma_g,
+            min,
+            max,
+        } => {
             // Truncated log-normal by rejection; validation guarantees min < median-ish < max
             // and a non-vanishing probability of the window, so this terminates quickly.
             let dist = LogNormal::new(median.ln(), sigma_g.ln()).expect("validated log-normal");
@@ -130,7 +158,12 @@ fn draw_diameter(spec: &DiameterSpec, rng: &mut Pcg64) -> f64 {
     }
 }
 
-fn draw_velocity(spec: &InitialVelocity, pos: &Point2, carrier: &dyn CarrierField, rng: &mut Pcg64) -> Vec2 {
+fn draw_velocity(
+    spec: &InitialVelocity,
+    pos: &Point2,
+    carrier: &dyn CarrierField,
+    rng: &mut Pcg64,
+) -> Vec2 {
     match *spec {
         InitialVelocity::Gas => carrier.sample(pos).velocity,
         InitialVelocity::Fixed(v) => v,

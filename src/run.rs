@@ -83,19 +83,31 @@ pub fn track_one(world: &World, init: &ParticleInit, spec: CollectSpec) -> Parti
             c.finish(outcome)
         }
     }
-    with_dynamics(&world.effects, &*world.carrier, init.props, Visit { world, init, spec })
+    with_dynamics(
+        &world.effects,
+        &*world.carrier,
+        init.props,
+        Visit { world, init, spec },
+    )
 }
 
 /// Run every particle of `world` through the tracker, feed the recorders, return the summary
 /// (with the recorders' outputs listed). On interrupt, stops after the chunk in progress and
 /// finishes the files with the particles done so far.
-pub fn run(world: &World, opts: &RunOptions, recorders: Vec<Box<dyn Recorder>>) -> Result<Summary, RunError> {
+pub fn run(
+    world: &World,
+    opts: &RunOptions,
+    recorders: Vec<Box<dyn Recorder>>,
+) -> Result<Summary, RunError> {
     let started = Instant::now();
     let total = world.injection.len();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads)
         .build()
-        .map_err(|e| RunError::Threads { threads: opts.threads, message: e.to_string() })?;
+        .map_err(|e| RunError::Threads {
+            threads: opts.threads,
+            message: e.to_string(),
+        })?;
     let mut summary = Summary::new(&opts.scene_name, total, opts.threads);
     let mut progress = ProgressReporter::new(opts.progress, total);
     let chunk = opts.chunk.max(1) as u64;
@@ -132,7 +144,11 @@ pub fn run(world: &World, opts: &RunOptions, recorders: Vec<Box<dyn Recorder>>) 
             for r in &results {
                 summary.add(world, r);
             }
-            progress.update(summary.particles.injected, summary.impacts.total, started.elapsed());
+            progress.update(
+                summary.particles.injected,
+                summary.impacts.total,
+                started.elapsed(),
+            );
             next = hi;
             if tx.send(results).is_err() {
                 break; // the writer failed; its error is reported below
@@ -171,7 +187,12 @@ impl ProgressReporter {
             );
             b
         });
-        Self { mode, total, bar, last_line: Instant::now() }
+        Self {
+            mode,
+            total,
+            bar,
+            last_line: Instant::now(),
+        }
     }
 
     fn update(&mut self, done: u64, impacts: u64, elapsed: Duration) {
@@ -188,7 +209,11 @@ impl ProgressReporter {
                 if self.last_line.elapsed() >= Duration::from_secs(5) || done == self.total {
                     self.last_line = Instant::now();
                     let frac = done as f64 / self.total.max(1) as f64;
-                    let eta = if frac > 0.0 { elapsed.as_secs_f64() * (1.0 - frac) / frac } else { f64::NAN };
+                    let eta = if frac > 0.0 {
+                        elapsed.as_secs_f64() * (1.0 - frac) / frac
+                    } else {
+                        f64::NAN
+                    };
                     eprintln!(
                         "particles {done}/{} ({:.0} %), impacts {impacts}, {rate:.3e} impacts/s, ETA {eta:.0} s",
                         self.total,

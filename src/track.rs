@@ -336,7 +336,13 @@ pub fn track_particle<R: Rhs, O: Observer>(
         // the resting threshold has crept onto it rather than hit it (e.g. the stagnation-line
         // particle below Stk = 1/8, whose gap only decays exponentially): no impact, it rests.
         if -before.vel.dot(&c.normal) <= world.limits.rest_speed {
-            return finish(obs, Fate::Deposited { body: c.body }, before, impacts, steps);
+            return finish(
+                obs,
+                Fate::Deposited { body: c.body },
+                before,
+                impacts,
+                steps,
+            );
         }
         let body = &world.bodies[c.body];
         let Collision { vel, omega, record } = impact::collide(

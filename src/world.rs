@@ -54,7 +54,10 @@ impl World {
     /// intersection with the grid's bounds).
     pub fn build(scene: &Scene) -> Result<Self, WorldError> {
         let path = scene.source.path.display().to_string();
-        let err = |message: String| WorldError::Carrier { path: path.clone(), message };
+        let err = |message: String| WorldError::Carrier {
+            path: path.clone(),
+            message,
+        };
         let (carrier, domain) = build_carrier(scene).map_err(err)?;
         let mut world = Self::with_carrier(scene, carrier)?;
         world.domain = domain;
@@ -91,7 +94,10 @@ impl World {
 
     /// Whether `p` is inside the domain box (boundary included).
     pub fn in_domain(&self, p: &Point2) -> bool {
-        p.x >= self.domain.min.x && p.x <= self.domain.max.x && p.y >= self.domain.min.y && p.y <= self.domain.max.y
+        p.x >= self.domain.min.x
+            && p.x <= self.domain.max.x
+            && p.y >= self.domain.min.y
+            && p.y <= self.domain.max.y
     }
 }
 
@@ -101,15 +107,46 @@ fn build_carrier(scene: &Scene) -> Result<(Arc<dyn CarrierField>, Domain), Strin
     let g = scene.gas;
     let d = scene.domain;
     Ok(match &scene.carrier {
-        CarrierSpec::Uniform { velocity } => (Arc::new(Uniform::new(*velocity, g.density, g.viscosity)), d),
-        CarrierSpec::PotentialCylinder { centre, radius, free_stream } => {
-            (Arc::new(PotentialCylinder::new(*centre, *radius, *free_stream, g.density, g.viscosity)), d)
+        CarrierSpec::Uniform { velocity } => {
+            (Arc::new(Uniform::new(*velocity, g.density, g.viscosity)), d)
         }
-        CarrierSpec::Stagnation { origin, normal, strain_rate } => {
-            (Arc::new(Stagnation::new(*origin, *normal, *strain_rate, g.density, g.viscosity)), d)
-        }
+        CarrierSpec::PotentialCylinder {
+            centre,
+            radius,
+            free_stream,
+        } => (
+            Arc::new(PotentialCylinder::new(
+                *centre,
+                *radius,
+                *free_stream,
+                g.density,
+                g.viscosity,
+            )),
+            d,
+        ),
+        CarrierSpec::Stagnation {
+            origin,
+            normal,
+            strain_rate,
+        } => (
+            Arc::new(Stagnation::new(
+                *origin,
+                *normal,
+                *strain_rate,
+                g.density,
+                g.viscosity,
+            )),
+            d,
+        ),
         CarrierSpec::Grid { path, outside } => {
-            let field = GridField::open(path, GasDefaults { density: g.density, viscosity: g.viscosity }).map_err(|e| e.to_string())?;
+            let field = GridField::open(
+                path,
+                GasDefaults {
+                    density: g.density,
+                    viscosity: g.viscosity,
+                },
+            )
+            .map_err(|e| e.to_string())?;
             let (lo, hi) = field.bounds();
             let domain = match outside {
                 OutsidePolicy::Exit => Domain {
@@ -118,12 +155,23 @@ fn build_carrier(scene: &Scene) -> Result<(Arc<dyn CarrierField>, Domain), Strin
                 },
                 OutsidePolicy::Error => d,
             };
-            let covered = domain.min.x >= lo.x && domain.min.y >= lo.y && domain.max.x <= hi.x && domain.max.y <= hi.y;
+            let covered = domain.min.x >= lo.x
+                && domain.min.y >= lo.y
+                && domain.max.x <= hi.x
+                && domain.max.y <= hi.y;
             if !covered || domain.min.x >= domain.max.x || domain.min.y >= domain.max.y {
                 return Err(format!(
                     "the domain x in [{}, {}], y in [{}, {}] m is not inside the gridded field {} (x in [{}, {}], y in [{}, {}] m); \
                      shrink the domain, or set carrier.outside = \"exit\" to make the grid's edge the domain boundary",
-                    d.min.x, d.max.x, d.min.y, d.max.y, path.display(), lo.x, hi.x, lo.y, hi.y
+                    d.min.x,
+                    d.max.x,
+                    d.min.y,
+                    d.max.y,
+                    path.display(),
+                    lo.x,
+                    hi.x,
+                    lo.y,
+                    hi.y
                 ));
             }
             (Arc::new(field), domain)

@@ -29,8 +29,17 @@ fn cylinder_with(count: usize) -> Scene {
 fn trajectories_and_impacts_hold_every_particle_and_impact_of_the_summary() {
     let dir = tempfile::tempdir().unwrap();
     let scene = cylinder_with(300);
-    let summary = run_scene(&scene, dir.path(), 2, Progress::Quiet, Arc::new(AtomicBool::new(false)), None).unwrap();
-    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let summary = run_scene(
+        &scene,
+        dir.path(),
+        2,
+        Progress::Quiet,
+        Arc::new(AtomicBool::new(false)),
+        None,
+    )
+    .unwrap();
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
     let injected = json["particles"]["injected"].as_u64().unwrap();
     let total_impacts = json["impacts"]["total"].as_u64().unwrap();
     assert_eq!(injected, 300);
@@ -39,35 +48,57 @@ fn trajectories_and_impacts_hold_every_particle_and_impact_of_the_summary() {
 
     let traj = read_unstructured_grid(&dir.path().join("trajectories.hdf")).unwrap();
     assert_eq!(traj.complete, Some(1));
-    assert_eq!(traj.types.len() as u64, injected, "one poly-line per particle");
+    assert_eq!(
+        traj.types.len() as u64,
+        injected,
+        "one poly-line per particle"
+    );
     assert!(traj.types.iter().all(|&t| t == 4));
     let ids = &traj.cell_data["particle_id"].values;
     let mut sorted: Vec<u64> = ids.iter().map(|&v| v as u64).collect();
     sorted.sort_unstable();
-    assert_eq!(sorted, (0..injected).collect::<Vec<_>>(), "every particle once");
+    assert_eq!(
+        sorted,
+        (0..injected).collect::<Vec<_>>(),
+        "every particle once"
+    );
     let per_cell_impacts: f64 = traj.cell_data["impacts"].values.iter().sum();
     assert_eq!(per_cell_impacts as u64, total_impacts);
     let fates = &traj.cell_data["fate"].values;
     let exited = fates.iter().filter(|&&f| f == 0.0).count() as u64;
     assert_eq!(exited, json["fates"]["exited"].as_u64().unwrap());
-    assert!(traj.provenance["scene"].contains("potential-cylinder"), "provenance holds the scene text");
+    assert!(
+        traj.provenance["scene"].contains("potential-cylinder"),
+        "provenance holds the scene text"
+    );
 
     let imp = read_unstructured_grid(&dir.path().join("impacts.hdf")).unwrap();
-    assert_eq!(imp.types.len() as u64, total_impacts, "one vertex per impact");
+    assert_eq!(
+        imp.types.len() as u64,
+        total_impacts,
+        "one vertex per impact"
+    );
     assert!(imp.types.iter().all(|&t| t == 1));
     // Every impact's centre is a point of its particle's poly-line, and every contact point
     // lies on the cylinder (R = 0.05 m).
     let centres = &imp.point_data["centre"].values;
     let pid = &imp.point_data["particle_id"].values;
     for (k, p) in imp.points.iter().enumerate() {
-        assert!(((p[0] * p[0] + p[1] * p[1]).sqrt() - 0.05).abs() < 1e-9, "contact point on the wall");
+        assert!(
+            ((p[0] * p[0] + p[1] * p[1]).sqrt() - 0.05).abs() < 1e-9,
+            "contact point on the wall"
+        );
         let cell = ids.iter().position(|&i| i == pid[k]).unwrap();
         let (a, b) = (traj.offsets[cell] as usize, traj.offsets[cell + 1] as usize);
         let on_line = traj.connectivity[a..b].iter().any(|&q| {
             let q = traj.points[q as usize];
             (q[0] - centres[3 * k]).abs() < 1e-12 && (q[1] - centres[3 * k + 1]).abs() < 1e-12
         });
-        assert!(on_line, "impact {k} of particle {} is on its trajectory", pid[k]);
+        assert!(
+            on_line,
+            "impact {k} of particle {} is on its trajectory",
+            pid[k]
+        );
     }
 }
 
@@ -110,23 +141,47 @@ max = [0.7, 0.05]
 "#;
     let scene = scene::parse(text, Path::new("uniform.toml")).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    run_scene(&scene, dir.path(), 1, Progress::Quiet, Arc::new(AtomicBool::new(false)), None).unwrap();
+    run_scene(
+        &scene,
+        dir.path(),
+        1,
+        Progress::Quiet,
+        Arc::new(AtomicBool::new(false)),
+        None,
+    )
+    .unwrap();
     let img = read_image_data(&dir.path().join("c.hdf")).unwrap();
     let c = &img.point_data["concentration"].values;
     assert_eq!(c.len(), 25 * 20);
     for v in c {
         assert!((v - 1.0).abs() < 1e-9, "n/n_inf = {v}");
     }
-    assert!(img.point_data["concentration_reflected"].values.iter().all(|&v| v == 0.0));
+    assert!(
+        img.point_data["concentration_reflected"]
+            .values
+            .iter()
+            .all(|&v| v == 0.0)
+    );
     let vel = &img.point_data["velocity"].values;
-    assert!(vel.chunks(3).all(|u| (u[0] - 10.0).abs() < 1e-9 && u[1].abs() < 1e-9));
+    assert!(
+        vel.chunks(3)
+            .all(|u| (u[0] - 10.0).abs() < 1e-9 && u[1].abs() < 1e-9)
+    );
 }
 
 /// First impact point of particle `id` in `scene` with carrier `field`.
 fn first_impact(scene: &Scene, field: Arc<dyn CarrierField>, id: u64) -> Point2 {
     let world = World::with_carrier(scene, field).unwrap();
     let init = world.injection.particle(id, &*world.carrier);
-    let r = track_one(&world, &init, CollectSpec { sampling: None, impacts: true, grid: None });
+    let r = track_one(
+        &world,
+        &init,
+        CollectSpec {
+            sampling: None,
+            impacts: true,
+            grid: None,
+        },
+    );
     r.impacts.first().expect("the particle hits").point
 }
 
@@ -148,16 +203,33 @@ fn a_gridded_field_converges_to_the_analytic_one_at_second_order() {
         atol: ricochet::state::StateVec::new(1e-13, 1e-13, 1e-9, 1e-9, 1e-6),
         max_step: 1e-5,
     };
-    let analytic = PotentialCylinder::new(Point2::origin(), 0.05, Vec2::new(200.0, 0.0), 1.2, 1.8e-5);
+    let analytic =
+        PotentialCylinder::new(Point2::origin(), 0.05, Vec2::new(200.0, 0.0), 1.2, 1.8e-5);
     let id = 6; // y0 = 0.45 R: an oblique hit
-    let exact = first_impact(&scene, Arc::new(analytic.clone()), id);
+    let exact = first_impact(&scene, Arc::new(analytic), id);
     let mut errors = Vec::new();
     let hs = [0.05 / 4.0, 0.05 / 8.0, 0.05 / 16.0, 0.05 / 32.0];
     for &h in &hs {
-        let (nx, ny) = ((0.6_f64 / h).round() as usize + 1, (0.4_f64 / h).round() as usize + 1);
+        let (nx, ny) = (
+            (0.6_f64 / h).round() as usize + 1,
+            (0.4_f64 / h).round() as usize + 1,
+        );
         let grid = ImageGrid::planar(-0.3, -0.2, h, h, nx, ny);
-        let nodes: Vec<Vec2> = (0..ny).flat_map(|j| (0..nx).map(move |i| (i, j))).map(|(i, j)| analytic.velocity(&grid.node(i, j))).collect();
-        let field = GridField::from_nodes(&grid, nodes, None, None, GasDefaults { density: 1.2, viscosity: 1.8e-5 }).unwrap();
+        let nodes: Vec<Vec2> = (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .map(|(i, j)| analytic.velocity(&grid.node(i, j)))
+            .collect();
+        let field = GridField::from_nodes(
+            &grid,
+            nodes,
+            None,
+            None,
+            GasDefaults {
+                density: 1.2,
+                viscosity: 1.8e-5,
+            },
+        )
+        .unwrap();
         let p = first_impact(&scene, Arc::new(field), id);
         errors.push((p - exact).norm());
     }
@@ -165,5 +237,8 @@ fn a_gridded_field_converges_to_the_analytic_one_at_second_order() {
     let fitted = slope(0, 3);
     println!("first-impact point error vs grid spacing {hs:?}: {errors:?}, order {fitted:.3}");
     assert!(errors[3] < errors[0], "{errors:?}");
-    assert!((1.7..2.6).contains(&fitted), "order {fitted:.2} (errors {errors:?})");
+    assert!(
+        (1.7..2.6).contains(&fitted),
+        "order {fitted:.2} (errors {errors:?})"
+    );
 }

@@ -57,7 +57,15 @@ max_impacts = 1
 fn track_single(scene: &Scene) -> ParticleResult {
     let world = World::build(scene).unwrap();
     let init = world.injection.particle(0, &*world.carrier);
-    track_one(&world, &init, CollectSpec { sampling: None, impacts: true, grid: None })
+    track_one(
+        &world,
+        &init,
+        CollectSpec {
+            sampling: None,
+            impacts: true,
+            grid: None,
+        },
+    )
 }
 
 const RK4: &str = "[integrator]\nmethod = \"rk4\"\nstep = 1e-3";
@@ -73,12 +81,29 @@ fn straight_line_into_a_flat_wall_hits_at_the_analytic_time_and_place() {
     let radius = 5e-4;
     let t_hit = (0.3 - radius) / 2.0;
     let tol = 1e-6 * radius;
-    assert!((e.time - t_hit).abs() * 2.0 <= 2.0 * tol + 1e-12, "time {} vs {}", e.time, t_hit);
-    assert!((e.point.x - (-0.2 + t_hit)).abs() <= 4.0 * tol, "x {}", e.point.x);
-    assert!(e.point.y.abs() <= 4.0 * tol, "contact point on the face: y {}", e.point.y);
+    assert!(
+        (e.time - t_hit).abs() * 2.0 <= 2.0 * tol + 1e-12,
+        "time {} vs {}",
+        e.time,
+        t_hit
+    );
+    assert!(
+        (e.point.x - (-0.2 + t_hit)).abs() <= 4.0 * tol,
+        "x {}",
+        e.point.x
+    );
+    assert!(
+        e.point.y.abs() <= 4.0 * tol,
+        "contact point on the face: y {}",
+        e.point.y
+    );
     assert!((e.normal - Vec2::new(0.0, 1.0)).norm() < 1e-9);
     // classical, ε = 0.5: v_out = (1, +1), spin unchanged
-    assert!((e.vel_out - Vec2::new(1.0, 1.0)).norm() < 1e-9, "{:?}", e.vel_out);
+    assert!(
+        (e.vel_out - Vec2::new(1.0, 1.0)).norm() < 1e-9,
+        "{:?}",
+        e.vel_out
+    );
     assert_eq!(r.outcome.fate, Fate::MaxImpacts);
 }
 
@@ -91,9 +116,16 @@ fn no_particle_crosses_a_thin_plate_at_10_km_per_s() {
     for y0 in [-0.3, 0.0, 0.123, 0.4] {
         let scene = straight_line_scene([1e4, 0.0], [-0.9, y0], bodies, integ);
         let r = track_single(&scene);
-        let e = r.impacts.first().unwrap_or_else(|| panic!("tunnelled at y0 = {y0}: {:?}", r.outcome));
+        let e = r
+            .impacts
+            .first()
+            .unwrap_or_else(|| panic!("tunnelled at y0 = {y0}: {:?}", r.outcome));
         let face = 0.5 - 0.5e-3;
-        assert!((e.point.x - face).abs() < 1e-9, "hit the near face: {}", e.point.x);
+        assert!(
+            (e.point.x - face).abs() < 1e-9,
+            "hit the near face: {}",
+            e.point.x
+        );
         assert!((e.centre.x - (face - 5e-4)).abs() < 1e-8);
     }
 }
@@ -113,8 +145,17 @@ fn a_vertex_hit_gets_the_vertex_normal() {
     let dy = offset;
     let dx = -(radius * radius - dy * dy).sqrt();
     let n = Vec2::new(dx, dy) / radius;
-    assert!((e.normal - n).norm() < 1e-5, "normal {:?} vs vertex normal {:?}", e.normal, n);
-    assert!((e.point - Point2::new(-0.1, 0.1)).norm() < 1e-8, "contact at the vertex: {:?}", e.point);
+    assert!(
+        (e.normal - n).norm() < 1e-5,
+        "normal {:?} vs vertex normal {:?}",
+        e.normal,
+        n
+    );
+    assert!(
+        (e.point - Point2::new(-0.1, 0.1)).norm() < 1e-8,
+        "contact at the vertex: {:?}",
+        e.point
+    );
 }
 
 fn run_opts(threads: usize) -> RunOptions {
@@ -123,7 +164,11 @@ fn run_opts(threads: usize) -> RunOptions {
         progress: Progress::Quiet,
         interrupt: Arc::new(AtomicBool::new(false)),
         chunk: 64,
-        collect: CollectSpec { sampling: None, impacts: true, grid: None },
+        collect: CollectSpec {
+            sampling: None,
+            impacts: true,
+            grid: None,
+        },
         scene_name: "channel".into(),
     }
 }
@@ -143,7 +188,11 @@ fn fates_add_up_and_one_and_two_threads_give_identical_summaries() {
     let mut b = run(&world, &run_opts(2), Vec::new()).unwrap();
     assert_eq!(a.fates.total(), a.particles.injected);
     assert_eq!(a.particles.injected, 150);
-    assert!(a.impacts.total > 150, "the channel is impact-dense: {}", a.impacts.total);
+    assert!(
+        a.impacts.total > 150,
+        "the channel is impact-dense: {}",
+        a.impacts.total
+    );
     a.timing = Default::default();
     b.timing = Default::default();
     a.threads = 0;
@@ -155,7 +204,11 @@ fn fates_add_up_and_one_and_two_threads_give_identical_summaries() {
 struct NoVorticity(Vec2);
 impl CarrierField for NoVorticity {
     fn sample(&self, _p: &Point2) -> GasSample {
-        GasSample { velocity: self.0, density: 1.2, viscosity: 1.8e-5 }
+        GasSample {
+            velocity: self.0,
+            density: 1.2,
+            viscosity: 1.8e-5,
+        }
     }
     fn vorticity(&self, _p: &Point2) -> f64 {
         panic!("vorticity asked for by a scene that names no effect needing it")
@@ -179,5 +232,13 @@ fn the_same_scene_with_magnus_lift_does_ask_for_vorticity() {
     let s = small_channel();
     let world = World::with_carrier(&s, Arc::new(NoVorticity(Vec2::new(50.0, 0.0)))).unwrap();
     let init = world.injection.particle(0, &*world.carrier);
-    track_one(&world, &init, CollectSpec { sampling: None, impacts: false, grid: None });
+    track_one(
+        &world,
+        &init,
+        CollectSpec {
+            sampling: None,
+            impacts: false,
+            grid: None,
+        },
+    );
 }

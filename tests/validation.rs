@@ -176,8 +176,7 @@ fn no_hit_below_the_critical_stokes_number_and_hits_just_above() {
 }
 
 #[test]
-fn stagnation_line_particle_below_the_critical_stokes_number_creeps_and_never_hits()
- {
+fn stagnation_line_particle_below_the_critical_stokes_number_creeps_and_never_hits() {
     // On y0 = 0 at Stk < 1/8 the gap to the nose decays like exp(−λ t) with the slow root
     // λ = (1 − sqrt(1 − 8 Stk)) / (2τ_p) (efficiency::stagnation_decay_rate): it never reaches
     // the wall. Once the gap is below the contact tolerance τ = contact_tolerance · r the
@@ -215,7 +214,11 @@ fn stagnation_line_particle_below_the_critical_stokes_number_creeps_and_never_hi
         // No impact, ever: the particle reaches the tolerance band creeping (normal speed
         // ≈ λτ, far below the resting threshold), so the tracker records no hit; it ends
         // deposited without impact, and not before the gap has really decayed to τ.
-        assert!(r.impacts.is_empty(), "Stk {stk}: the tracker reported a hit on the stagnation line: {:?}", r.impacts[0]);
+        assert!(
+            r.impacts.is_empty(),
+            "Stk {stk}: the tracker reported a hit on the stagnation line: {:?}",
+            r.impacts[0]
+        );
         assert_eq!(r.outcome.impacts, 0);
         match r.outcome.fate {
             Fate::Deposited { .. } => assert!(

@@ -30,15 +30,27 @@ pub struct PlotArgs {
 pub fn run(args: &PlotArgs) -> CliResult {
     let scene = scene::load(&args.scene)?;
     let world = World::build(&scene)?;
-    let dir = args.run_dir.clone().unwrap_or_else(|| default_output_dir(&args.scene));
+    let dir = args
+        .run_dir
+        .clone()
+        .unwrap_or_else(|| default_output_dir(&args.scene));
     let mut picture = Picture::of_world(&world, &scene.name);
-    let traj_file = scene.output.trajectories.as_ref().map(|t| dir.join(&t.file));
+    let traj_file = scene
+        .output
+        .trajectories
+        .as_ref()
+        .map(|t| dir.join(&t.file));
     let impact_file = scene.output.impacts.as_ref().map(|f| dir.join(f));
     if traj_file.is_none() && impact_file.is_none() {
-        return Err(format!("{}: the scene writes neither trajectories nor impacts ([output]): nothing to plot", args.scene.display()).into());
+        return Err(format!(
+            "{}: the scene writes neither trajectories nor impacts ([output]): nothing to plot",
+            args.scene.display()
+        )
+        .into());
     }
     if let Some(path) = traj_file {
-        let g = read_unstructured_grid(&path).map_err(|e| format!("{e} (run `ricochet run {}` first?)", args.scene.display()))?;
+        let g = read_unstructured_grid(&path)
+            .map_err(|e| format!("{e} (run `ricochet run {}` first?)", args.scene.display()))?;
         let omega = g.point_data.get("omega").map(|a| a.values.as_slice());
         let cells = g.offsets.len().saturating_sub(1);
         let stride = cells.div_ceil(args.max_particles as usize).max(1);
@@ -55,10 +67,14 @@ pub fn run(args: &PlotArgs) -> CliResult {
         }
     }
     if let Some(path) = impact_file {
-        let g = read_unstructured_grid(&path).map_err(|e| format!("{e} (run `ricochet run {}` first?)", args.scene.display()))?;
+        let g = read_unstructured_grid(&path)
+            .map_err(|e| format!("{e} (run `ricochet run {}` first?)", args.scene.display()))?;
         picture.impacts = g.points.iter().map(|p| (p[0], p[1])).collect();
     }
-    let out = args.output.clone().unwrap_or_else(|| dir.join("trajectories.svg"));
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| dir.join("trajectories.svg"));
     picture.draw(&out)?;
     println!("wrote {}", out.display());
     Ok(())

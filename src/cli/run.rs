@@ -35,8 +35,13 @@ pub struct RunArgs {
 /// Run `ricochet run`.
 pub fn run_command(args: &RunArgs) -> CliResult {
     let scene = scene::load(&args.scene)?;
-    let out_dir = args.output_dir.clone().unwrap_or_else(|| default_output_dir(&args.scene));
-    let threads = args.threads.map_or_else(rayon::current_num_threads, |t| t as usize);
+    let out_dir = args
+        .output_dir
+        .clone()
+        .unwrap_or_else(|| default_output_dir(&args.scene));
+    let threads = args
+        .threads
+        .map_or_else(rayon::current_num_threads, |t| t as usize);
     let interrupt = Arc::new(AtomicBool::new(false));
     {
         let flag = interrupt.clone();
@@ -45,10 +50,19 @@ pub fn run_command(args: &RunArgs) -> CliResult {
             if flag.swap(true, Ordering::SeqCst) {
                 std::process::exit(130);
             }
-            eprintln!("\ninterrupted: finishing the particles in progress and closing the files (Ctrl-C again to abort)");
+            eprintln!(
+                "\ninterrupted: finishing the particles in progress and closing the files (Ctrl-C again to abort)"
+            );
         });
     }
-    let summary = run_scene(&scene, &out_dir, threads, Progress::auto(args.quiet), interrupt, args.plot.as_deref())?;
+    let summary = run_scene(
+        &scene,
+        &out_dir,
+        threads,
+        Progress::auto(args.quiet),
+        interrupt,
+        args.plot.as_deref(),
+    )?;
     if !args.quiet {
         print!("{}", summary.report());
     }
@@ -57,7 +71,9 @@ pub fn run_command(args: &RunArgs) -> CliResult {
 
 /// `out/<stem of the scene file>`.
 pub fn default_output_dir(scene: &Path) -> PathBuf {
-    let stem = scene.file_stem().map_or_else(|| "scene".into(), |s| s.to_string_lossy().into_owned());
+    let stem = scene
+        .file_stem()
+        .map_or_else(|| "scene".into(), |s| s.to_string_lossy().into_owned());
     PathBuf::from("out").join(stem)
 }
 
@@ -72,19 +88,38 @@ pub fn run_scene(
     plot: Option<&Path>,
 ) -> Result<Summary, Box<dyn std::error::Error + Send + Sync>> {
     let world = World::build(scene)?;
-    std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: cannot create the output directory: {e}", out_dir.display()))?;
+    std::fs::create_dir_all(out_dir).map_err(|e| {
+        format!(
+            "{}: cannot create the output directory: {e}",
+            out_dir.display()
+        )
+    })?;
     let mut collect = collect_spec(scene);
     let mut recorders = crate::record::files::recorders_for(scene, out_dir)?;
     if let Some(path) = plot {
         // A picture needs trajectory points and impact points even when no file asks for them.
         collect.sampling.get_or_insert(Sampling::EverySteps(1));
         collect.impacts = true;
-        recorders.push(Box::new(PlotRecorder::new(&world, path.to_path_buf(), &scene.name, 400)));
+        recorders.push(Box::new(PlotRecorder::new(
+            &world,
+            path.to_path_buf(),
+            &scene.name,
+            400,
+        )));
     }
-    let opts = RunOptions { threads, progress, interrupt, chunk: 512, collect, scene_name: scene.name.clone() };
+    let opts = RunOptions {
+        threads,
+        progress,
+        interrupt,
+        chunk: 512,
+        collect,
+        scene_name: scene.name.clone(),
+    };
     let mut summary = run(&world, &opts, recorders)?;
     let path = out_dir.join("summary.json");
-    summary.outputs.insert("summary".into(), path.display().to_string());
+    summary
+        .outputs
+        .insert("summary".into(), path.display().to_string());
     write_atomically(&path, serde_json::to_string_pretty(&summary)?.as_bytes())?;
     Ok(summary)
 }
@@ -95,7 +130,12 @@ pub fn collect_spec(scene: &Scene) -> CollectSpec {
     CollectSpec {
         sampling: o.trajectories.as_ref().map(|t| t.sampling),
         impacts: o.impacts.is_some(),
-        grid: o.concentration.as_ref().map(|c| GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max }),
+        grid: o.concentration.as_ref().map(|c| GridSpec {
+            nx: c.nx,
+            ny: c.ny,
+            min: c.min,
+            max: c.max,
+        }),
     }
 }
 

@@ -46,13 +46,13 @@ use crate::inject::ParticleInit;
 use crate::integrate::Rhs;
 use crate::physics::{DynamicsVisitor, with_dynamics};
 use crate::record::collect::{CollectSpec, Collector, GridSpec, ParticleResult};
+use crate::record::concentration::{ConcentrationGrid, Normalisation};
 use crate::record::summary::Summary;
 use crate::scene::{Injector, Sampling, Scene};
 use crate::state::ParticleState;
 use crate::track::{Fate, ImpactEvent, Observer, Segment, track_particle};
 use crate::world::World;
 use field::{Fields, Layer, Peak};
-use crate::record::concentration::{ConcentrationGrid, Normalisation};
 use path::{PathObserver, ReflectedPath};
 use stats::Distribution;
 

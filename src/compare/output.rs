@@ -104,7 +104,10 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<Written, CompareError> {
     ));
     prov.extra.push((
         "normalisation".into(),
-        format!("{}; suffix _a: scene A, _b: scene B, _a_minus_b: A - B", c.normalisation),
+        format!(
+            "{}; suffix _a: scene A, _b: scene B, _a_minus_b: A - B",
+            c.normalisation
+        ),
     ));
     match write_fields(&dir.join("concentration.hdf"), &c.grid, &arrays, &prov)? {
         FieldsOutput::Written(p) => written.push(("concentration".to_string(), p)),

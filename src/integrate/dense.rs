@@ -194,7 +194,11 @@ impl Step {
     /// times per step.
     #[inline]
     pub fn kinematics_at(&self, theta: f64) -> [f64; 4] {
-        let th = if theta.is_nan() { 0.0 } else { theta.clamp(0.0, 1.0) };
+        let th = if theta.is_nan() {
+            0.0
+        } else {
+            theta.clamp(0.0, 1.0)
+        };
         let y = if th == 0.0 || th == 1.0 {
             if th == 0.0 { self.y0 } else { self.y1 }
         } else {

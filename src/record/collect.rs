@@ -28,7 +28,10 @@ pub struct GridSpec {
 impl GridSpec {
     /// Cell size (m).
     pub fn spacing(&self) -> (f64, f64) {
-        ((self.max.x - self.min.x) / self.nx as f64, (self.max.y - self.min.y) / self.ny as f64)
+        (
+            (self.max.x - self.min.x) / self.nx as f64,
+            (self.max.y - self.min.y) / self.ny as f64,
+        )
     }
 
     /// Index `iy * nx + ix` of the cell that holds `p`, if inside.
@@ -107,7 +110,9 @@ impl Collector {
     /// The result of the particle just tracked.
     pub fn finish(self, outcome: Outcome) -> ParticleResult {
         ParticleResult {
-            init: self.init.expect("start() is called before the result is taken"),
+            init: self
+                .init
+                .expect("start() is called before the result is taken"),
             outcome,
             samples: self.samples,
             impacts: self.impacts,
@@ -148,7 +153,14 @@ impl Collector {
 
     /// Share `dt` of the chord from `a` to `b` (each `[x, y, v_x, v_y]`) among the cells it
     /// crosses, in proportion to the length inside each (velocity interpolated linearly).
-    fn deposit_chord(&mut self, grid: &GridSpec, a: &[f64; 4], b: &[f64; 4], dt: f64, population: u8) {
+    fn deposit_chord(
+        &mut self,
+        grid: &GridSpec,
+        a: &[f64; 4],
+        b: &[f64; 4],
+        dt: f64,
+        population: u8,
+    ) {
         let (dx, dy) = grid.spacing();
         let (ax, ay) = ((a[0] - grid.min.x) / dx, (a[1] - grid.min.y) / dy);
         let (ddx, ddy) = ((b[0] - a[0]) / dx, (b[1] - a[1]) / dy);
@@ -184,7 +196,13 @@ impl Collector {
                         r.vx_dt += vx * w;
                         r.vy_dt += vy * w;
                     }
-                    _ => self.residence.push(Residence { cell, population, dt: w, vx_dt: vx * w, vy_dt: vy * w }),
+                    _ => self.residence.push(Residence {
+                        cell,
+                        population,
+                        dt: w,
+                        vx_dt: vx * w,
+                        vy_dt: vy * w,
+                    }),
                 }
             }
             if s1 >= 1.0 {
@@ -237,7 +255,10 @@ impl Observer for Collector {
                 let t_end = seg.t_end();
                 while self.next_sample_t <= t_end {
                     let theta = (self.next_sample_t - seg.step.t0) / seg.step.h();
-                    let s = ParticleState::from_vec(self.next_sample_t, &seg.step.at(theta.clamp(0.0, 1.0)));
+                    let s = ParticleState::from_vec(
+                        self.next_sample_t,
+                        &seg.step.at(theta.clamp(0.0, 1.0)),
+                    );
                     self.push_sample(s, seg.impacts_before);
                     self.next_sample_t += dt;
                 }
@@ -272,25 +293,58 @@ mod tests {
     use super::*;
 
     fn grid() -> GridSpec {
-        GridSpec { nx: 4, ny: 4, min: Point2::new(0.0, 0.0), max: Point2::new(4.0, 4.0) }
+        GridSpec {
+            nx: 4,
+            ny: 4,
+            min: Point2::new(0.0, 0.0),
+            max: Point2::new(4.0, 4.0),
+        }
     }
 
     #[test]
     fn a_chord_shares_its_time_among_the_cells_by_length() {
-        let mut c = Collector::new(CollectSpec { sampling: None, impacts: false, grid: Some(grid()) });
+        let mut c = Collector::new(CollectSpec {
+            sampling: None,
+            impacts: false,
+            grid: Some(grid()),
+        });
         // From (0.5, 0.5) to (2.5, 1.5): crosses x = 1 at s = 1/4, y = 1 at s = 1/2, x = 2 at 3/4.
-        c.deposit_chord(&grid(), &[0.5, 0.5, 2.0, 1.0], &[2.5, 1.5, 2.0, 1.0], 8.0, 0);
+        c.deposit_chord(
+            &grid(),
+            &[0.5, 0.5, 2.0, 1.0],
+            &[2.5, 1.5, 2.0, 1.0],
+            8.0,
+            0,
+        );
         let got: Vec<(u32, f64)> = c.residence.iter().map(|r| (r.cell, r.dt)).collect();
         assert_eq!(got, vec![(0, 2.0), (1, 2.0), (5, 2.0), (6, 2.0)]);
-        assert!(c.residence.iter().all(|r| (r.vx_dt - 2.0 * r.dt).abs() < 1e-12 && (r.vy_dt - r.dt).abs() < 1e-12));
+        assert!(
+            c.residence
+                .iter()
+                .all(|r| (r.vx_dt - 2.0 * r.dt).abs() < 1e-12 && (r.vy_dt - r.dt).abs() < 1e-12)
+        );
     }
 
     #[test]
     fn the_parts_of_a_chord_outside_the_grid_are_dropped() {
-        let mut c = Collector::new(CollectSpec { sampling: None, impacts: false, grid: Some(grid()) });
+        let mut c = Collector::new(CollectSpec {
+            sampling: None,
+            impacts: false,
+            grid: Some(grid()),
+        });
         // From x = -1 to x = 1 along y = 0.5: half the chord is outside.
-        c.deposit_chord(&grid(), &[-1.0, 0.5, 1.0, 0.0], &[1.0, 0.5, 1.0, 0.0], 2.0, 1);
-        let got: Vec<(u32, u8, f64)> = c.residence.iter().map(|r| (r.cell, r.population, r.dt)).collect();
+        c.deposit_chord(
+            &grid(),
+            &[-1.0, 0.5, 1.0, 0.0],
+            &[1.0, 0.5, 1.0, 0.0],
+            2.0,
+            1,
+        );
+        let got: Vec<(u32, u8, f64)> = c
+            .residence
+            .iter()
+            .map(|r| (r.cell, r.population, r.dt))
+            .collect();
         assert_eq!(got, vec![(0, 1, 1.0)]);
     }
 }

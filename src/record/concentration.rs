@@ -50,7 +50,9 @@ impl Normalisation {
             Normalisation::Upstream => {
                 "n/n_inf = sum_i(U_i * L/N * dt_i) / A, U_i the normal injection speed of particle i, L/N its share of the injection line (1 in the undisturbed incident stream)"
             }
-            Normalisation::PerParticle => "sum(dt) / (N * A) in s/m^2 (no line injector: no upstream density)",
+            Normalisation::PerParticle => {
+                "sum(dt) / (N * A) in s/m^2 (no line injector: no upstream density)"
+            }
         }
     }
 }
@@ -58,7 +60,10 @@ impl Normalisation {
 /// Weight w_i = |v0_i · n̂| L / N (m²/s) of particle `init` from a line injector (see the module
 /// docs); `None` for point and CSV injectors.
 pub fn particle_weight(injectors: &[Injector], init: &ParticleInit) -> Option<f64> {
-    let Some(Injector::Line { start, end, count, .. }) = injectors.get(init.injector) else {
+    let Some(Injector::Line {
+        start, end, count, ..
+    }) = injectors.get(init.injector)
+    else {
         return None;
     };
     let along = end - start;
@@ -131,14 +136,21 @@ impl ConcentrationGrid {
     /// Centre of cell (ix, iy) (m).
     pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
         let (dx, dy) = self.grid.spacing();
-        (self.grid.min.x + (ix as f64 + 0.5) * dx, self.grid.min.y + (iy as f64 + 0.5) * dy)
+        (
+            self.grid.min.x + (ix as f64 + 0.5) * dx,
+            self.grid.min.y + (iy as f64 + 0.5) * dy,
+        )
     }
 
     fn fields_of(&self, dt: &[f64], vdt: &[Vec2]) -> Fields {
         let k = self.scale();
         Fields {
             concentration: dt.iter().map(|t| t * k).collect(),
-            velocity: dt.iter().zip(vdt).map(|(t, v)| if *t > 0.0 { v / *t } else { Vec2::zeros() }).collect(),
+            velocity: dt
+                .iter()
+                .zip(vdt)
+                .map(|(t, v)| if *t > 0.0 { v / *t } else { Vec2::zeros() })
+                .collect(),
         }
     }
 
@@ -154,8 +166,16 @@ impl ConcentrationGrid {
 
     /// Both populations.
     pub fn total(&self) -> Fields {
-        let dt: Vec<f64> = self.dt[0].iter().zip(&self.dt[1]).map(|(a, b)| a + b).collect();
-        let vdt: Vec<Vec2> = self.vdt[0].iter().zip(&self.vdt[1]).map(|(a, b)| a + b).collect();
+        let dt: Vec<f64> = self.dt[0]
+            .iter()
+            .zip(&self.dt[1])
+            .map(|(a, b)| a + b)
+            .collect();
+        let vdt: Vec<Vec2> = self.vdt[0]
+            .iter()
+            .zip(&self.vdt[1])
+            .map(|(a, b)| a + b)
+            .collect();
         self.fields_of(&dt, &vdt)
     }
 }

@@ -16,7 +16,8 @@ use super::collect::{ParticleResult, Sample};
 use super::concentration::ConcentrationGrid;
 use super::summary::Summary;
 use super::vtkhdf::{
-    CellBatch, GridLayout, ImageGrid, Provenance, ScalarType, UnstructuredGridWriter, VtkHdfError, write_image_data,
+    CellBatch, GridLayout, ImageGrid, Provenance, ScalarType, UnstructuredGridWriter, VtkHdfError,
+    write_image_data,
 };
 use super::{RecordError, Recorder};
 use crate::record::collect::GridSpec;
@@ -26,7 +27,10 @@ use crate::world::World;
 
 impl From<VtkHdfError> for RecordError {
     fn from(e: VtkHdfError) -> Self {
-        RecordError::File { path: PathBuf::new(), message: e.to_string() }
+        RecordError::File {
+            path: PathBuf::new(),
+            message: e.to_string(),
+        }
     }
 }
 
@@ -40,10 +44,20 @@ struct Column<R> {
 }
 
 const fn scalar<R>(name: &'static str, scalar: ScalarType, f: fn(&R) -> [f64; 3]) -> Column<R> {
-    Column { name, scalar, values: f, components: 1 }
+    Column {
+        name,
+        scalar,
+        values: f,
+        components: 1,
+    }
 }
 const fn vector<R>(name: &'static str, f: fn(&R) -> [f64; 3]) -> Column<R> {
-    Column { name, scalar: ScalarType::F64, values: f, components: 3 }
+    Column {
+        name,
+        scalar: ScalarType::F64,
+        values: f,
+        components: 3,
+    }
 }
 
 fn push<R>(data: &mut super::vtkhdf::ArrayData, c: &Column<R>, r: &R) {
@@ -57,7 +71,9 @@ const SAMPLE_COLUMNS: &[Column<Sample>] = &[
     scalar("omega", ScalarType::F64, |s| [s.state.omega, 0.0, 0.0]),
     scalar("time", ScalarType::F64, |s| [s.state.t, 0.0, 0.0]),
     scalar("speed", ScalarType::F64, |s| [s.state.vel.norm(), 0.0, 0.0]),
-    scalar("impacts_so_far", ScalarType::I32, |s| [f64::from(s.impacts), 0.0, 0.0]),
+    scalar("impacts_so_far", ScalarType::I32, |s| {
+        [f64::from(s.impacts), 0.0, 0.0]
+    }),
 ];
 
 /// Fate detail written beside the fate code: the exit side (0 x_min, 1 x_max, 2 y_min,
@@ -71,36 +87,63 @@ fn fate_detail(f: Fate) -> f64 {
             Side::YMin => 2.0,
             Side::YMax => 3.0,
         },
-        Fate::Deposited { body } | Fate::Rejected { reason: RejectReason::InsideBody(body) } => body as f64,
+        Fate::Deposited { body }
+        | Fate::Rejected {
+            reason: RejectReason::InsideBody(body),
+        } => body as f64,
         _ => -1.0,
     }
 }
 
 /// Trajectory cell arrays (one value per particle).
 const PARTICLE_COLUMNS: &[Column<ParticleResult>] = &[
-    scalar("particle_id", ScalarType::I64, |r| [r.init.id as f64, 0.0, 0.0]),
-    scalar("injector", ScalarType::I32, |r| [r.init.injector as f64, 0.0, 0.0]),
-    scalar("diameter", ScalarType::F64, |r| [r.init.props.diameter, 0.0, 0.0]),
-    scalar("fate", ScalarType::I32, |r| [f64::from(r.outcome.fate.code()), 0.0, 0.0]),
-    scalar("fate_detail", ScalarType::I32, |r| [fate_detail(r.outcome.fate), 0.0, 0.0]),
-    scalar("impacts", ScalarType::I32, |r| [f64::from(r.outcome.impacts), 0.0, 0.0]),
-    scalar("end_time", ScalarType::F64, |r| [r.outcome.last.t, 0.0, 0.0]),
+    scalar("particle_id", ScalarType::I64, |r| {
+        [r.init.id as f64, 0.0, 0.0]
+    }),
+    scalar("injector", ScalarType::I32, |r| {
+        [r.init.injector as f64, 0.0, 0.0]
+    }),
+    scalar("diameter", ScalarType::F64, |r| {
+        [r.init.props.diameter, 0.0, 0.0]
+    }),
+    scalar("fate", ScalarType::I32, |r| {
+        [f64::from(r.outcome.fate.code()), 0.0, 0.0]
+    }),
+    scalar("fate_detail", ScalarType::I32, |r| {
+        [fate_detail(r.outcome.fate), 0.0, 0.0]
+    }),
+    scalar("impacts", ScalarType::I32, |r| {
+        [f64::from(r.outcome.impacts), 0.0, 0.0]
+    }),
+    scalar("end_time", ScalarType::F64, |r| {
+        [r.outcome.last.t, 0.0, 0.0]
+    }),
 ];
 
 /// Impact point arrays (one value per impact).
 const IMPACT_COLUMNS: &[Column<ImpactEvent>] = &[
     scalar("time", ScalarType::F64, |e| [e.time, 0.0, 0.0]),
-    scalar("particle_id", ScalarType::I64, |e| [e.particle as f64, 0.0, 0.0]),
+    scalar("particle_id", ScalarType::I64, |e| {
+        [e.particle as f64, 0.0, 0.0]
+    }),
     scalar("body_id", ScalarType::I32, |e| [e.body as f64, 0.0, 0.0]),
     vector("velocity_in", |e| [e.vel_in.x, e.vel_in.y, 0.0]),
     vector("velocity_out", |e| [e.vel_out.x, e.vel_out.y, 0.0]),
-    scalar("omega_in", ScalarType::F64, |e| [e.record.omega_in, 0.0, 0.0]),
-    scalar("omega_out", ScalarType::F64, |e| [e.record.omega_out, 0.0, 0.0]),
-    scalar("speed_in", ScalarType::F64, |e| [e.record.speed_in, 0.0, 0.0]),
+    scalar("omega_in", ScalarType::F64, |e| {
+        [e.record.omega_in, 0.0, 0.0]
+    }),
+    scalar("omega_out", ScalarType::F64, |e| {
+        [e.record.omega_out, 0.0, 0.0]
+    }),
+    scalar("speed_in", ScalarType::F64, |e| {
+        [e.record.speed_in, 0.0, 0.0]
+    }),
     scalar("angle", ScalarType::F64, |e| [e.record.angle, 0.0, 0.0]),
     scalar("a_n", ScalarType::F64, |e| [e.record.a_n, 0.0, 0.0]),
     scalar("a_tau", ScalarType::F64, |e| [e.record.a_tau, 0.0, 0.0]),
-    scalar("regime", ScalarType::I32, |e| [f64::from(e.record.regime.code()), 0.0, 0.0]),
+    scalar("regime", ScalarType::I32, |e| {
+        [f64::from(e.record.regime.code()), 0.0, 0.0]
+    }),
     scalar("alpha_l", ScalarType::F64, |e| [e.record.alpha_l, 0.0, 0.0]),
     scalar("a_e", ScalarType::F64, |e| [e.record.a_e, 0.0, 0.0]),
     scalar("a_et", ScalarType::F64, |e| [e.record.a_et, 0.0, 0.0]),
@@ -111,20 +154,33 @@ const IMPACT_COLUMNS: &[Column<ImpactEvent>] = &[
     scalar("v1", ScalarType::F64, |e| [e.record.v1, 0.0, 0.0]),
     scalar("u2", ScalarType::F64, |e| [e.record.u2, 0.0, 0.0]),
     scalar("v2", ScalarType::F64, |e| [e.record.v2, 0.0, 0.0]),
-    scalar("contact_reversed", ScalarType::U8, |e| [f64::from(u8::from(e.record.contact_reversed)), 0.0, 0.0]),
+    scalar("contact_reversed", ScalarType::U8, |e| {
+        [f64::from(u8::from(e.record.contact_reversed)), 0.0, 0.0]
+    }),
 ];
 
 fn layout<P, C>(points: &[Column<P>], cells: &[Column<C>]) -> GridLayout {
-    let l = points.iter().fold(GridLayout::new(), |l, c| l.point(c.name, c.scalar, c.components));
-    cells.iter().fold(l, |l, c| l.cell(c.name, c.scalar, c.components))
+    let l = points.iter().fold(GridLayout::new(), |l, c| {
+        l.point(c.name, c.scalar, c.components)
+    });
+    cells
+        .iter()
+        .fold(l, |l, c| l.cell(c.name, c.scalar, c.components))
 }
 
 /// Provenance of the files of a run of `scene`.
 pub fn provenance(scene: &Scene) -> Provenance {
     let mut p = Provenance::now(scene.source.text.clone(), Provenance::this_command_line());
-    p.extra.push(("scene_path".into(), scene.source.path.display().to_string()));
-    p.extra.push(("fate_codes".into(), "0 exited, 1 deposited, 2 timed_out, 3 max_impacts, 4 rejected, 5 failed".into()));
-    p.extra.push(("regime_codes".into(), "0 slip, 1 stick, 2 hard-sphere-stick, 3 hard-sphere-slide".into()));
+    p.extra
+        .push(("scene_path".into(), scene.source.path.display().to_string()));
+    p.extra.push((
+        "fate_codes".into(),
+        "0 exited, 1 deposited, 2 timed_out, 3 max_impacts, 4 rejected, 5 failed".into(),
+    ));
+    p.extra.push((
+        "regime_codes".into(),
+        "0 slip, 1 stick, 2 hard-sphere-stick, 3 hard-sphere-slide".into(),
+    ));
     p
 }
 
@@ -136,9 +192,13 @@ pub struct TrajectoryRecorder {
 
 impl TrajectoryRecorder {
     pub fn create(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
-        let writer = UnstructuredGridWriter::create(path, layout(SAMPLE_COLUMNS, PARTICLE_COLUMNS), prov)?;
+        let writer =
+            UnstructuredGridWriter::create(path, layout(SAMPLE_COLUMNS, PARTICLE_COLUMNS), prov)?;
         let batch = writer.new_batch();
-        Ok(Self { writer: Some(writer), batch })
+        Ok(Self {
+            writer: Some(writer),
+            batch,
+        })
     }
 }
 
@@ -155,7 +215,10 @@ impl Recorder for TrajectoryRecorder {
             b.push_poly_line(&points);
             for (k, c) in SAMPLE_COLUMNS.iter().enumerate() {
                 if r.samples.is_empty() {
-                    let s = Sample { state: r.init.state, impacts: 0 };
+                    let s = Sample {
+                        state: r.init.state,
+                        impacts: 0,
+                    };
                     push(&mut b.point_data[k], c, &s);
                 }
                 for s in &r.samples {
@@ -166,14 +229,25 @@ impl Recorder for TrajectoryRecorder {
                 push(&mut b.cell_data[k], c, r);
             }
         }
-        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        self.writer
+            .as_mut()
+            .expect("not finished")
+            .append_cells(b)?;
         b.clear();
         Ok(())
     }
 
-    fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
+    fn finish(
+        mut self: Box<Self>,
+        _world: &World,
+        summary: &Summary,
+    ) -> Result<Vec<(String, PathBuf)>, RecordError> {
         let w = self.writer.take().expect("finished once");
-        let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
+        let path = if summary.interrupted {
+            w.finish_partial()?
+        } else {
+            w.finish()?
+        };
         Ok(vec![("trajectories".into(), path)])
     }
 }
@@ -186,9 +260,16 @@ pub struct ImpactRecorder {
 
 impl ImpactRecorder {
     pub fn create(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
-        let writer = UnstructuredGridWriter::create(path, layout::<ImpactEvent, ImpactEvent>(IMPACT_COLUMNS, &[]), prov)?;
+        let writer = UnstructuredGridWriter::create(
+            path,
+            layout::<ImpactEvent, ImpactEvent>(IMPACT_COLUMNS, &[]),
+            prov,
+        )?;
         let batch = writer.new_batch();
-        Ok(Self { writer: Some(writer), batch })
+        Ok(Self {
+            writer: Some(writer),
+            batch,
+        })
     }
 }
 
@@ -201,14 +282,25 @@ impl Recorder for ImpactRecorder {
                 push(&mut b.point_data[k], c, e);
             }
         }
-        self.writer.as_mut().expect("not finished").append_cells(b)?;
+        self.writer
+            .as_mut()
+            .expect("not finished")
+            .append_cells(b)?;
         b.clear();
         Ok(())
     }
 
-    fn finish(mut self: Box<Self>, _world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
+    fn finish(
+        mut self: Box<Self>,
+        _world: &World,
+        summary: &Summary,
+    ) -> Result<Vec<(String, PathBuf)>, RecordError> {
         let w = self.writer.take().expect("finished once");
-        let path = if summary.interrupted { w.finish_partial()? } else { w.finish()? };
+        let path = if summary.interrupted {
+            w.finish_partial()?
+        } else {
+            w.finish()?
+        };
         Ok(vec![("impacts".into(), path)])
     }
 }
@@ -221,19 +313,37 @@ pub struct ConcentrationRecorder {
 }
 
 impl ConcentrationRecorder {
-    pub fn new(path: PathBuf, grid: GridSpec, injectors: &[Injector], provenance: Provenance) -> Self {
-        Self { path, grid: ConcentrationGrid::new(grid, injectors), provenance }
+    pub fn new(
+        path: PathBuf,
+        grid: GridSpec,
+        injectors: &[Injector],
+        provenance: Provenance,
+    ) -> Self {
+        Self {
+            path,
+            grid: ConcentrationGrid::new(grid, injectors),
+            provenance,
+        }
     }
 }
 
 /// Write the fields of `c` as VTKHDF ImageData at the cell centres of its grid.
-pub fn write_concentration(path: &Path, c: &ConcentrationGrid, provenance: &Provenance) -> Result<PathBuf, RecordError> {
+pub fn write_concentration(
+    path: &Path,
+    c: &ConcentrationGrid,
+    provenance: &Provenance,
+) -> Result<PathBuf, RecordError> {
     let g = c.grid;
     let (dx, dy) = g.spacing();
     let image = ImageGrid::planar(g.min.x + 0.5 * dx, g.min.y + 0.5 * dy, dx, dy, g.nx, g.ny);
-    let flat3 = |v: &[crate::state::Vec2]| v.iter().flat_map(|u| [u.x, u.y, 0.0]).collect::<Vec<f64>>();
+    let flat3 =
+        |v: &[crate::state::Vec2]| v.iter().flat_map(|u| [u.x, u.y, 0.0]).collect::<Vec<f64>>();
     let (inc, refl, tot) = (c.incident(), c.reflected(), c.total());
-    let (vi, vr, vt) = (flat3(&inc.velocity), flat3(&refl.velocity), flat3(&tot.velocity));
+    let (vi, vr, vt) = (
+        flat3(&inc.velocity),
+        flat3(&refl.velocity),
+        flat3(&tot.velocity),
+    );
     let arrays: [(&str, usize, &[f64]); 6] = [
         ("concentration", 1, &tot.concentration),
         ("concentration_incident", 1, &inc.concentration),
@@ -243,8 +353,10 @@ pub fn write_concentration(path: &Path, c: &ConcentrationGrid, provenance: &Prov
         ("velocity_reflected", 3, &vr),
     ];
     let mut prov = provenance.clone();
-    prov.extra.push(("normalisation".into(), c.normalisation.describe().into()));
-    prov.extra.push(("particles".into(), c.particles.to_string()));
+    prov.extra
+        .push(("normalisation".into(), c.normalisation.describe().into()));
+    prov.extra
+        .push(("particles".into(), c.particles.to_string()));
     Ok(write_image_data(path, &image, &arrays, &prov)?)
 }
 
@@ -254,7 +366,11 @@ impl Recorder for ConcentrationRecorder {
         Ok(())
     }
 
-    fn finish(self: Box<Self>, _world: &World, _summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
+    fn finish(
+        self: Box<Self>,
+        _world: &World,
+        _summary: &Summary,
+    ) -> Result<Vec<(String, PathBuf)>, RecordError> {
         let path = write_concentration(&self.path, &self.grid, &self.provenance)?;
         Ok(vec![("concentration".into(), path)])
     }
@@ -266,14 +382,27 @@ pub fn recorders_for(scene: &Scene, out_dir: &Path) -> Result<Vec<Box<dyn Record
     let o = &scene.output;
     let mut v: Vec<Box<dyn Recorder>> = Vec::new();
     if let Some(t) = &o.trajectories {
-        v.push(Box::new(TrajectoryRecorder::create(&out_dir.join(&t.file), &prov)?));
+        v.push(Box::new(TrajectoryRecorder::create(
+            &out_dir.join(&t.file),
+            &prov,
+        )?));
     }
     if let Some(f) = &o.impacts {
         v.push(Box::new(ImpactRecorder::create(&out_dir.join(f), &prov)?));
     }
     if let Some(c) = &o.concentration {
-        let grid = GridSpec { nx: c.nx, ny: c.ny, min: c.min, max: c.max };
-        v.push(Box::new(ConcentrationRecorder::new(out_dir.join(&c.file), grid, &scene.injectors, prov.clone())));
+        let grid = GridSpec {
+            nx: c.nx,
+            ny: c.ny,
+            min: c.min,
+            max: c.max,
+        };
+        v.push(Box::new(ConcentrationRecorder::new(
+            out_dir.join(&c.file),
+            grid,
+            &scene.injectors,
+            prov.clone(),
+        )));
     }
     Ok(v)
 }

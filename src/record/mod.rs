@@ -27,5 +27,9 @@ pub trait Recorder: Send {
     /// Consume a chunk of finished particles (in id order, contiguous).
     fn write(&mut self, world: &World, results: &[ParticleResult]) -> Result<(), RecordError>;
     /// Finish: complete the file(s) and move them into place. Returns (kind, path) of what was written.
-    fn finish(self: Box<Self>, world: &World, summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError>;
+    fn finish(
+        self: Box<Self>,
+        world: &World,
+        summary: &Summary,
+    ) -> Result<Vec<(String, PathBuf)>, RecordError>;
 }

@@ -33,7 +33,14 @@ impl Picture {
     /// Bodies and domain of `world`.
     pub fn of_world(world: &World, title: &str) -> Self {
         let bodies = (0..world.walls.len())
-            .map(|i| world.walls.body_outline(i, 128).into_iter().map(|p: Point2| (p.x, p.y)).collect())
+            .map(|i| {
+                world
+                    .walls
+                    .body_outline(i, 128)
+                    .into_iter()
+                    .map(|p: Point2| (p.x, p.y))
+                    .collect()
+            })
             .collect();
         Self {
             title: title.to_string(),
@@ -46,7 +53,13 @@ impl Picture {
 
     /// Symmetric colour limit for ω: the 99th percentile of |ω| over all points (rad/s).
     fn omega_limit(&self) -> f64 {
-        let mut w: Vec<f64> = self.trajectories.iter().flatten().map(|p| p.2.abs()).filter(|w| w.is_finite()).collect();
+        let mut w: Vec<f64> = self
+            .trajectories
+            .iter()
+            .flatten()
+            .map(|p| p.2.abs())
+            .filter(|w| w.is_finite())
+            .collect();
         if w.is_empty() {
             return 1.0;
         }
@@ -58,11 +71,20 @@ impl Picture {
     /// Draw to `path`: `.svg` or `.png` by extension.
     pub fn draw(&self, path: &Path) -> Result<(), String> {
         let (w, h) = pixel_size(self.min, self.max);
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
         let result = match ext.as_str() {
             "svg" => self.draw_on(&SVGBackend::new(path, (w, h)).into_drawing_area()),
             "png" => self.draw_on(&BitMapBackend::new(path, (w, h)).into_drawing_area()),
-            _ => return Err(format!("{}: the picture format is chosen by the extension: .svg or .png", path.display())),
+            _ => {
+                return Err(format!(
+                    "{}: the picture format is chosen by the extension: .svg or .png",
+                    path.display()
+                ));
+            }
         };
         result.map_err(|e| format!("{}: {e}", path.display()))
     }
@@ -95,7 +117,10 @@ impl Picture {
             for seg in t.windows(2) {
                 let c = spin_colour(0.5 * (seg[0].2 + seg[1].2) / lim);
                 chart
-                    .draw_series(std::iter::once(PathElement::new(vec![(seg[0].0, seg[0].1), (seg[1].0, seg[1].1)], c.stroke_width(1))))
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(seg[0].0, seg[0].1), (seg[1].0, seg[1].1)],
+                        c.stroke_width(1),
+                    )))
                     .map_err(err)?;
             }
         }
@@ -104,11 +129,25 @@ impl Picture {
             if let Some(first) = pts.first().copied() {
                 pts.push(first);
             }
-            chart.draw_series(std::iter::once(Polygon::new(b.clone(), RGBColor(190, 190, 190).filled()))).map_err(err)?;
-            chart.draw_series(std::iter::once(PathElement::new(pts, BLACK.stroke_width(1)))).map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    b.clone(),
+                    RGBColor(190, 190, 190).filled(),
+                )))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(err)?;
         }
         chart
-            .draw_series(self.impacts.iter().map(|&(x, y)| Circle::new((x, y), 2, BLACK.filled())))
+            .draw_series(
+                self.impacts
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x, y), 2, BLACK.filled())),
+            )
             .map_err(err)?;
         // Colour bar for ω.
         let mut cb = ChartBuilder::on(&bar)
@@ -131,7 +170,10 @@ impl Picture {
         cb.draw_series((0..n).map(|k| {
             let a = -lim + 2.0 * lim * k as f64 / n as f64;
             let b = -lim + 2.0 * lim * (k + 1) as f64 / n as f64;
-            Rectangle::new([(0.0, a), (1.0, b)], spin_colour(0.5 * (a + b) / lim).filled())
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                spin_colour(0.5 * (a + b) / lim).filled(),
+            )
         }))
         .map_err(err)?;
         root.present().map_err(err)?;
@@ -141,9 +183,17 @@ impl Picture {
 
 /// Diverging colour for `s` ∈ [−1, 1]: blue (clockwise, ω < 0) – grey – red (counter-clockwise).
 pub fn spin_colour(s: f64) -> RGBColor {
-    let s = if s.is_finite() { s.clamp(-1.0, 1.0) } else { 0.0 };
+    let s = if s.is_finite() {
+        s.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
     let grey = (150.0, 150.0, 150.0);
-    let end = if s >= 0.0 { (200.0, 20.0, 30.0) } else { (30.0, 60.0, 200.0) };
+    let end = if s >= 0.0 {
+        (200.0, 20.0, 30.0)
+    } else {
+        (30.0, 60.0, 200.0)
+    };
     let a = s.abs();
     let mix = |g: f64, e: f64| (g + (e - g) * a).round() as u8;
     RGBColor(mix(grey.0, end.0), mix(grey.1, end.1), mix(grey.2, end.2))
@@ -172,7 +222,12 @@ impl PlotRecorder {
     pub fn new(world: &World, path: PathBuf, title: &str, max_particles: usize) -> Self {
         let total = world.injection.len().max(1);
         let stride = total.div_ceil(max_particles.max(1) as u64).max(1);
-        Self { path, stride, max_particles, picture: Picture::of_world(world, title) }
+        Self {
+            path,
+            stride,
+            max_particles,
+            picture: Picture::of_world(world, title),
+        }
     }
 }
 
@@ -184,15 +239,32 @@ impl Recorder for PlotRecorder {
                     self.picture.impacts.push((e.point.x, e.point.y));
                 }
             }
-            if r.init.id % self.stride == 0 && self.picture.trajectories.len() < self.max_particles && !r.samples.is_empty() {
-                self.picture.trajectories.push(r.samples.iter().map(|s| (s.state.pos.x, s.state.pos.y, s.state.omega)).collect());
+            if r.init.id % self.stride == 0
+                && self.picture.trajectories.len() < self.max_particles
+                && !r.samples.is_empty()
+            {
+                self.picture.trajectories.push(
+                    r.samples
+                        .iter()
+                        .map(|s| (s.state.pos.x, s.state.pos.y, s.state.omega))
+                        .collect(),
+                );
             }
         }
         Ok(())
     }
 
-    fn finish(self: Box<Self>, _world: &World, _summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        self.picture.draw(&self.path).map_err(|message| RecordError::File { path: self.path.clone(), message })?;
+    fn finish(
+        self: Box<Self>,
+        _world: &World,
+        _summary: &Summary,
+    ) -> Result<Vec<(String, PathBuf)>, RecordError> {
+        self.picture
+            .draw(&self.path)
+            .map_err(|message| RecordError::File {
+                path: self.path.clone(),
+                message,
+            })?;
         Ok(vec![("plot".to_string(), self.path)])
     }
 }

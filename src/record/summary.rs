@@ -51,7 +51,12 @@ pub struct FateCounts {
 impl FateCounts {
     /// Sum of all fates; equals `particles.injected`.
     pub fn total(&self) -> u64 {
-        self.exited + self.deposited + self.timed_out + self.max_impacts + self.rejected + self.failed
+        self.exited
+            + self.deposited
+            + self.timed_out
+            + self.max_impacts
+            + self.rejected
+            + self.failed
     }
 }
 
@@ -87,7 +92,10 @@ impl Summary {
         Self {
             program: format!("ricochet {}", env!("CARGO_PKG_VERSION")),
             scene: scene.to_string(),
-            particles: ParticleCounts { planned, ..Default::default() },
+            particles: ParticleCounts {
+                planned,
+                ..Default::default()
+            },
             threads,
             ..Default::default()
         }
@@ -105,7 +113,11 @@ impl Summary {
         }
         self.impacts.total += u64::from(o.impacts);
         for e in &r.impacts {
-            *self.impacts.per_body.entry(world.bodies[e.body].name.clone()).or_default() += 1;
+            *self
+                .impacts
+                .per_body
+                .entry(world.bodies[e.body].name.clone())
+                .or_default() += 1;
         }
         self.steps += o.steps;
         let f = &mut self.fates;
@@ -119,7 +131,9 @@ impl Summary {
                 if o.impacts == 0 {
                     f.deposited_without_impact += 1;
                 }
-                *f.deposited_by_body.entry(world.bodies[body].name.clone()).or_default() += 1;
+                *f.deposited_by_body
+                    .entry(world.bodies[body].name.clone())
+                    .or_default() += 1;
             }
             Fate::TimedOut => f.timed_out += 1,
             Fate::MaxImpacts => f.max_impacts += 1,
@@ -138,9 +152,15 @@ impl Summary {
                     Some(FailReason::TooStiff { limit, .. }) => format!(
                         "step beyond the explicit stability limit (lambda_v h > {limit}): use method = \"exponential\" or \"dopri5\", or a smaller step"
                     ),
-                    Some(FailReason::NonFinite) => "non-finite state: use a smaller step or tolerance".to_string(),
-                    Some(FailReason::StepSizeUnderflow) => "step size underflow: loosen the tolerances or check the scene".to_string(),
-                    Some(FailReason::InvalidParameter) | None => "invalid integrator parameter".to_string(),
+                    Some(FailReason::NonFinite) => {
+                        "non-finite state: use a smaller step or tolerance".to_string()
+                    }
+                    Some(FailReason::StepSizeUnderflow) => {
+                        "step size underflow: loosen the tolerances or check the scene".to_string()
+                    }
+                    Some(FailReason::InvalidParameter) | None => {
+                        "invalid integrator parameter".to_string()
+                    }
                 };
                 *f.failed_by_reason.entry(why).or_default() += 1;
             }
@@ -168,7 +188,11 @@ impl Summary {
             s,
             "particles  {} injected{}, {} hit a body ({} more than once)",
             self.particles.injected,
-            if self.interrupted { format!(" of {} planned (interrupted)", self.particles.planned) } else { String::new() },
+            if self.interrupted {
+                format!(" of {} planned (interrupted)", self.particles.planned)
+            } else {
+                String::new()
+            },
             self.particles.hit,
             self.impacts.particles_with_repeat_impacts
         );
@@ -196,7 +220,11 @@ impl Summary {
         let _ = writeln!(
             s,
             "timing     {:.3} s wall on {} thread(s): {:.3e} impacts/s, {:.3e} particles/s, {:.3e} steps/s",
-            self.timing.wall_s, self.threads, self.timing.impacts_per_s, self.timing.particles_per_s, self.timing.steps_per_s
+            self.timing.wall_s,
+            self.threads,
+            self.timing.impacts_per_s,
+            self.timing.particles_per_s,
+            self.timing.steps_per_s
         );
         for (k, p) in &self.outputs {
             let _ = writeln!(s, "output     {k}: {p}");
