@@ -1,6 +1,7 @@
 //! Scene S4 (`scenes.md`): the impact model alone.
 //!
-//! 10 million impacts drawn once from a fixed seed (Pcg64, seed 0x5eed_0004): V1 uniform in
+//! 10 million impacts drawn once from a fixed seed (`ricochet::cli::bench::s4_draw`, the same
+//! draw `ricochet bench --scene S4` uses: Pcg64, seed 0x5eed_0004): V1 uniform in
 //! [1, 500] m/s, β uniform in (0, π/2], ω1·r/V1 uniform in [−1, 1], r = 50 µm, materials steel,
 //! copper, lead in turn; the wall normal has a uniformly random orientation and the particle a
 //! random tangential direction (so the frame code sees both signs). Model `tsirkunov`, 1 and 2
@@ -12,45 +13,13 @@
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg64;
 use rayon::prelude::*;
+use ricochet::cli::bench::{S4_RADIUS as RADIUS, S4Impact as Impact, s4_draw};
 use ricochet::impact::{ImpactModel, Material, collide};
-use ricochet::state::Vec2;
 use std::hint::black_box;
 use std::time::Duration;
 
 const N: usize = 10_000_000;
-const RADIUS: f64 = 50e-6;
-
-#[derive(Clone, Copy)]
-struct Impact {
-    vel: Vec2,
-    omega: f64,
-    normal: Vec2,
-}
-
-fn draw(n: usize) -> Vec<Impact> {
-    let mut rng = Pcg64::seed_from_u64(0x5eed_0004);
-    (0..n)
-        .map(|_| {
-            let speed = rng.random_range(1.0..=500.0);
-            // (0, π/2]: π/2 · (1 − U) with U in [0, 1).
-            let beta = std::f64::consts::FRAC_PI_2 * (1.0 - rng.random::<f64>());
-            let spin_ratio: f64 = rng.random_range(-1.0..=1.0);
-            let theta = rng.random_range(0.0..std::f64::consts::TAU);
-            let flip = if rng.random::<bool>() { -1.0 } else { 1.0 };
-            let normal = Vec2::new(theta.cos(), theta.sin());
-            let t = Vec2::new(normal.y, -normal.x) * flip;
-            let vel = t * (speed * beta.cos()) - normal * (speed * beta.sin());
-            Impact {
-                vel,
-                omega: spin_ratio * speed / RADIUS,
-                normal,
-            }
-        })
-        .collect()
-}
 
 /// Apply `model` to every impact (material i % 3), folding the results into one number so
 /// nothing is optimised away.
@@ -74,7 +43,7 @@ fn run_par(model: &ImpactModel, mats: &[Material; 3], data: &[Impact]) -> f64 {
 }
 
 fn bench(c: &mut Criterion) {
-    let data = draw(N);
+    let data = s4_draw(N);
     let mats = [Material::steel(), Material::copper(), Material::lead()];
 
     let mut g = c.benchmark_group("s4_tsirkunov_10M");

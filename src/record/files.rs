@@ -184,109 +184,96 @@ pub fn provenance(scene: &Scene) -> Provenance {
     p
 }
 
-/// Trajectories file writer.
-pub struct TrajectoryRecorder {
+/// A VTKHDF unstructured-grid file (trajectories or impacts) filled chunk by chunk from the
+/// particle results by `fill`.
+pub struct CellFileRecorder {
+    kind: &'static str,
     writer: Option<UnstructuredGridWriter>,
     batch: CellBatch,
+    fill: fn(&mut CellBatch, &[ParticleResult]),
 }
 
-impl TrajectoryRecorder {
-    pub fn create(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
-        let writer =
-            UnstructuredGridWriter::create(path, layout(SAMPLE_COLUMNS, PARTICLE_COLUMNS), prov)?;
+impl CellFileRecorder {
+    fn create(
+        kind: &'static str,
+        path: &Path,
+        layout: GridLayout,
+        prov: &Provenance,
+        fill: fn(&mut CellBatch, &[ParticleResult]),
+    ) -> Result<Self, RecordError> {
+        let writer = UnstructuredGridWriter::create(path, layout, prov)?;
         let batch = writer.new_batch();
         Ok(Self {
+            kind,
             writer: Some(writer),
             batch,
+            fill,
         })
     }
-}
 
-impl Recorder for TrajectoryRecorder {
-    fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
-        let b = &mut self.batch;
-        let mut points = Vec::new();
-        for r in results {
-            points.clear();
-            points.extend(r.samples.iter().map(|s| s.state.pos));
-            if points.is_empty() {
-                points.push(r.init.state.pos);
-            }
-            b.push_poly_line(&points);
-            for (k, c) in SAMPLE_COLUMNS.iter().enumerate() {
-                if r.samples.is_empty() {
-                    let s = Sample {
-                        state: r.init.state,
-                        impacts: 0,
-                    };
-                    push(&mut b.point_data[k], c, &s);
-                }
-                for s in &r.samples {
-                    push(&mut b.point_data[k], c, s);
-                }
-            }
-            for (k, c) in PARTICLE_COLUMNS.iter().enumerate() {
-                push(&mut b.cell_data[k], c, r);
-            }
-        }
-        self.writer
-            .as_mut()
-            .expect("not finished")
-            .append_cells(b)?;
-        b.clear();
-        Ok(())
-    }
-
-    fn finish(
-        mut self: Box<Self>,
-        _world: &World,
-        summary: &Summary,
-    ) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        let w = self.writer.take().expect("finished once");
-        let path = if summary.interrupted {
-            w.finish_partial()?
-        } else {
-            w.finish()?
-        };
-        Ok(vec![("trajectories".into(), path)])
-    }
-}
-
-/// Impacts file writer.
-pub struct ImpactRecorder {
-    writer: Option<UnstructuredGridWriter>,
-    batch: CellBatch,
-}
-
-impl ImpactRecorder {
-    pub fn create(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
-        let writer = UnstructuredGridWriter::create(
+    /// The trajectories file: one poly-line per particle.
+    pub fn trajectories(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
+        Self::create(
+            "trajectories",
             path,
-            layout::<ImpactEvent, ImpactEvent>(IMPACT_COLUMNS, &[]),
+            layout(SAMPLE_COLUMNS, PARTICLE_COLUMNS),
             prov,
-        )?;
-        let batch = writer.new_batch();
-        Ok(Self {
-            writer: Some(writer),
-            batch,
-        })
+            fill_trajectories,
+        )
+    }
+
+    /// The impacts file: one vertex per impact.
+    pub fn impacts(path: &Path, prov: &Provenance) -> Result<Self, RecordError> {
+        let layout = layout::<ImpactEvent, ImpactEvent>(IMPACT_COLUMNS, &[]);
+        Self::create("impacts", path, layout, prov, fill_impacts)
     }
 }
 
-impl Recorder for ImpactRecorder {
-    fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
-        let b = &mut self.batch;
-        for e in results.iter().flat_map(|r| &r.impacts) {
-            b.push_vertex(e.point);
-            for (k, c) in IMPACT_COLUMNS.iter().enumerate() {
-                push(&mut b.point_data[k], c, e);
-            }
+/// One poly-line per particle (a rejected particle: its injection point alone).
+fn fill_trajectories(b: &mut CellBatch, results: &[ParticleResult]) {
+    let mut points = Vec::new();
+    for r in results {
+        let injection = [Sample {
+            state: r.init.state,
+            impacts: 0,
+        }];
+        let samples: &[Sample] = if r.samples.is_empty() {
+            &injection
+        } else {
+            &r.samples
+        };
+        points.clear();
+        points.extend(samples.iter().map(|s| s.state.pos));
+        b.push_poly_line(&points);
+        for (k, c) in SAMPLE_COLUMNS.iter().enumerate() {
+            samples
+                .iter()
+                .for_each(|s| push(&mut b.point_data[k], c, s));
         }
+        for (k, c) in PARTICLE_COLUMNS.iter().enumerate() {
+            push(&mut b.cell_data[k], c, r);
+        }
+    }
+}
+
+/// One vertex per impact, at the contact point.
+fn fill_impacts(b: &mut CellBatch, results: &[ParticleResult]) {
+    for e in results.iter().flat_map(|r| &r.impacts) {
+        b.push_vertex(e.point);
+        for (k, c) in IMPACT_COLUMNS.iter().enumerate() {
+            push(&mut b.point_data[k], c, e);
+        }
+    }
+}
+
+impl Recorder for CellFileRecorder {
+    fn write(&mut self, _world: &World, results: &[ParticleResult]) -> Result<(), RecordError> {
+        (self.fill)(&mut self.batch, results);
         self.writer
             .as_mut()
             .expect("not finished")
-            .append_cells(b)?;
-        b.clear();
+            .append_cells(&self.batch)?;
+        self.batch.clear();
         Ok(())
     }
 
@@ -301,7 +288,7 @@ impl Recorder for ImpactRecorder {
         } else {
             w.finish()?
         };
-        Ok(vec![("impacts".into(), path)])
+        Ok(vec![(self.kind.into(), path)])
     }
 }
 
@@ -382,13 +369,16 @@ pub fn recorders_for(scene: &Scene, out_dir: &Path) -> Result<Vec<Box<dyn Record
     let o = &scene.output;
     let mut v: Vec<Box<dyn Recorder>> = Vec::new();
     if let Some(t) = &o.trajectories {
-        v.push(Box::new(TrajectoryRecorder::create(
+        v.push(Box::new(CellFileRecorder::trajectories(
             &out_dir.join(&t.file),
             &prov,
         )?));
     }
     if let Some(f) = &o.impacts {
-        v.push(Box::new(ImpactRecorder::create(&out_dir.join(f), &prov)?));
+        v.push(Box::new(CellFileRecorder::impacts(
+            &out_dir.join(f),
+            &prov,
+        )?));
     }
     if let Some(c) = &o.concentration {
         let grid = GridSpec {
