@@ -17,7 +17,7 @@ use crate::physics::{DynamicsVisitor, with_dynamics};
 use crate::record::collect::{CollectSpec, Collector, ParticleResult};
 use crate::record::summary::Summary;
 use crate::record::{RecordError, Recorder};
-use crate::track::track_particle;
+use crate::track::{Observer, Outcome, track_particle};
 use crate::world::World;
 
 /// How progress is shown.
@@ -68,27 +68,33 @@ pub enum RunError {
     Record(#[from] RecordError),
 }
 
-/// Track one particle of `world` and collect what `spec` asks for.
-pub fn track_one(world: &World, init: &ParticleInit, spec: CollectSpec) -> ParticleResult {
-    struct Visit<'a> {
+/// Track one particle of `world` to its fate, reporting to `obs`; the dynamics of the scene's
+/// effects are chosen (monomorphised) once for the particle.
+pub fn track_observed<O: Observer>(world: &World, init: &ParticleInit, obs: &mut O) -> Outcome {
+    struct Visit<'a, O> {
         world: &'a World,
         init: &'a ParticleInit,
-        spec: CollectSpec,
+        obs: &'a mut O,
     }
-    impl DynamicsVisitor for Visit<'_> {
-        type Output = ParticleResult;
-        fn visit<R: Rhs>(self, rhs: &R) -> ParticleResult {
-            let mut c = Collector::new(self.spec);
-            let outcome = track_particle(self.world, rhs, self.init, &mut c);
-            c.finish(outcome)
+    impl<O: Observer> DynamicsVisitor for Visit<'_, O> {
+        type Output = Outcome;
+        fn visit<R: Rhs>(self, rhs: &R) -> Outcome {
+            track_particle(self.world, rhs, self.init, self.obs)
         }
     }
     with_dynamics(
         &world.effects,
         &*world.carrier,
         init.props,
-        Visit { world, init, spec },
+        Visit { world, init, obs },
     )
+}
+
+/// Track one particle of `world` and collect what `spec` asks for.
+pub fn track_one(world: &World, init: &ParticleInit, spec: CollectSpec) -> ParticleResult {
+    let mut c = Collector::new(spec);
+    let outcome = track_observed(world, init, &mut c);
+    c.finish(outcome)
 }
 
 /// Run every particle of `world` through the tracker, feed the recorders, return the summary

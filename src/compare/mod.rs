@@ -43,14 +43,12 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::inject::ParticleInit;
-use crate::integrate::Rhs;
-use crate::physics::{DynamicsVisitor, with_dynamics};
 use crate::record::collect::{CollectSpec, Collector, GridSpec, ParticleResult};
 use crate::record::concentration::{ConcentrationGrid, Normalisation};
 use crate::record::summary::Summary;
 use crate::scene::{Injector, Sampling, Scene};
 use crate::state::ParticleState;
-use crate::track::{Fate, ImpactEvent, Observer, Segment, track_particle};
+use crate::track::{Fate, ImpactEvent, Observer, Segment};
 use crate::world::World;
 use field::{Fields, Layer, Peak};
 use path::{PathObserver, ReflectedPath};
@@ -527,34 +525,12 @@ pub fn track_with_path(
     spec: CollectSpec,
     station_x: f64,
 ) -> (ParticleResult, ReflectedPath) {
-    struct Visit<'a> {
-        world: &'a World,
-        init: &'a ParticleInit,
-        spec: CollectSpec,
-        station_x: f64,
-    }
-    impl DynamicsVisitor for Visit<'_> {
-        type Output = (ParticleResult, ReflectedPath);
-        fn visit<R: Rhs>(self, rhs: &R) -> Self::Output {
-            let mut obs = Both {
-                collector: Collector::new(self.spec),
-                path: PathObserver::new(self.station_x),
-            };
-            let outcome = track_particle(self.world, rhs, self.init, &mut obs);
-            (obs.collector.finish(outcome), obs.path.finish())
-        }
-    }
-    with_dynamics(
-        &world.effects,
-        &*world.carrier,
-        init.props,
-        Visit {
-            world,
-            init,
-            spec,
-            station_x,
-        },
-    )
+    let mut obs = Both {
+        collector: Collector::new(spec),
+        path: PathObserver::new(station_x),
+    };
+    let outcome = crate::run::track_observed(world, init, &mut obs);
+    (obs.collector.finish(outcome), obs.path.finish())
 }
 
 const CHUNK: usize = 512;
