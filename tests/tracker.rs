@@ -242,3 +242,47 @@ fn the_same_scene_with_magnus_lift_does_ask_for_vorticity() {
         },
     );
 }
+
+#[test]
+fn an_explicit_step_beyond_the_stability_limit_is_warned_about_and_ends_failed_with_the_reason() {
+    // d = 10 µm, ρ_p = 2500: τ_p = ρ_p d²/(18 μ) = 7.72e-4 s; rk4 is stable up to 2.785 τ_p.
+    let mut ok = straight_line_scene(
+        [1.0, -1.0],
+        [0.0, 0.5],
+        "",
+        "[integrator]\nmethod = \"rk4\"\nstep = 2e-3",
+    );
+    ok.particles.diameter = ricochet::scene::DiameterSpec::Fixed(1e-5);
+    assert!(
+        ok.warnings().is_empty(),
+        "2e-3 s = 2.6 τ_p is stable: {:?}",
+        ok.warnings()
+    );
+    let mut bad = straight_line_scene(
+        [1.0, -1.0],
+        [0.0, 0.5],
+        "",
+        "[integrator]\nmethod = \"rk4\"\nstep = 3e-3",
+    );
+    bad.particles.diameter = ricochet::scene::DiameterSpec::Fixed(1e-5);
+    let w = bad.warnings();
+    assert_eq!(w.len(), 1);
+    assert!(
+        w[0].contains("integrator.step") && w[0].contains("exponential"),
+        "{}",
+        w[0]
+    );
+    // Injected at rest in a moving gas, so the drag (and its stiffness) matters.
+    if let ricochet::scene::Injector::Point { velocity, .. } = &mut bad.injectors[0] {
+        *velocity = ricochet::scene::InitialVelocity::Fixed(Vec2::zeros());
+    }
+    let world = World::build(&bad).unwrap();
+    let summary = run(&world, &run_opts(1), Vec::new()).unwrap();
+    assert_eq!(summary.fates.failed, 1);
+    let (why, n) = summary.fates.failed_by_reason.iter().next().unwrap();
+    assert_eq!(*n, 1);
+    assert!(
+        why.contains("stability limit") && why.contains("exponential"),
+        "{why}"
+    );
+}

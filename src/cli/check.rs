@@ -16,6 +16,9 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> CliResult {
     let scene = crate::scene::load(&args.scene)?;
     print!("{}", scene.summary());
+    for w in scene.warnings() {
+        println!("warning: {w}");
+    }
     println!("ok: the scene is valid");
     Ok(())
 }

@@ -35,6 +35,9 @@ pub struct RunArgs {
 /// Run `ricochet run`.
 pub fn run_command(args: &RunArgs) -> CliResult {
     let scene = scene::load(&args.scene)?;
+    for w in scene.warnings() {
+        eprintln!("warning: {}: {w}", args.scene.display());
+    }
     let out_dir = args
         .output_dir
         .clone()

@@ -332,6 +332,30 @@ impl Scene {
     pub fn summary(&self) -> String {
         summary::summary(self)
     }
+
+    /// Settings that are valid but will not work well, in words a user can act on: a fixed
+    /// explicit step beyond the stability limit for the smallest particle (λ_v ≥ 1/τ_p, since
+    /// every drag law has f ≥ 1), which would end such particles `failed`.
+    pub fn warnings(&self) -> Vec<String> {
+        let (d_min, _) = self.particles.diameter.bounds();
+        let tau_p = self.particles.density * d_min * d_min / (18.0 * self.gas.viscosity);
+        let (name, step, limit) = match self.integrator {
+            IntegratorKind::Euler { step } => ("euler", step, crate::integrate::EULER_LIMIT),
+            IntegratorKind::Rk4 { step } => ("rk4", step, crate::integrate::RK4_LIMIT),
+            _ => return Vec::new(),
+        };
+        if step / tau_p > limit {
+            vec![format!(
+                "integrator.step = {step} s is {:.3} τ_p for the smallest particles (d = {d_min} m, τ_p = {tau_p:.3e} s): \
+                 {name} is unstable beyond {limit} τ_p, so they would end `failed`; use method = \"exponential\" or \"dopri5\", \
+                 or step ≤ {:.3e} s",
+                step / tau_p,
+                limit * tau_p
+            )]
+        } else {
+            Vec::new()
+        }
+    }
 }
 
 /// Read and validate a scene file.
