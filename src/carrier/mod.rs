@@ -24,6 +24,31 @@ pub trait CarrierField: Send + Sync {
     fn vorticity(&self, p: &Point2) -> f64;
 }
 
+/// An analytic irrotational (potential) flow with constant gas properties: vorticity is zero
+/// everywhere, so it is a [`CarrierField`] by this alone.
+pub trait PotentialFlow: Send + Sync {
+    /// Gas velocity at `p` (m/s).
+    fn velocity_at(&self, p: &Point2) -> Vec2;
+    /// Gas density ρ (kg/m³) and dynamic viscosity μ (Pa s).
+    fn gas(&self) -> (f64, f64);
+}
+
+impl<F: PotentialFlow> CarrierField for F {
+    #[inline]
+    fn sample(&self, p: &Point2) -> GasSample {
+        let (density, viscosity) = self.gas();
+        GasSample {
+            velocity: self.velocity_at(p),
+            density,
+            viscosity,
+        }
+    }
+    #[inline]
+    fn vorticity(&self, _p: &Point2) -> f64 {
+        0.0
+    }
+}
+
 pub mod grid;
 mod potential_cylinder;
 mod stagnation;

@@ -1,6 +1,6 @@
 //! Inviscid (potential) flow past a circular cylinder, free stream in any direction.
 
-use super::{CarrierField, GasSample};
+use super::PotentialFlow;
 use crate::state::{Point2, Vec2};
 
 /// Potential flow past a circle of radius `radius` (m) centred at `centre`, with free stream
@@ -65,24 +65,21 @@ impl PotentialCylinder {
     }
 }
 
-impl CarrierField for PotentialCylinder {
+impl PotentialFlow for PotentialCylinder {
     #[inline]
-    fn sample(&self, p: &Point2) -> GasSample {
-        GasSample {
-            velocity: self.velocity(p),
-            density: self.density,
-            viscosity: self.viscosity,
-        }
+    fn velocity_at(&self, p: &Point2) -> Vec2 {
+        self.velocity(p)
     }
     #[inline]
-    fn vorticity(&self, _p: &Point2) -> f64 {
-        0.0
+    fn gas(&self) -> (f64, f64) {
+        (self.density, self.viscosity)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::carrier::CarrierField;
     use crate::carrier::testing::{curl, divergence};
 
     const R: f64 = 0.05;

@@ -1,6 +1,6 @@
 //! Plane stagnation-point flow towards a wall (Hiemenz outer flow).
 
-use super::{CarrierField, GasSample};
+use super::PotentialFlow;
 use crate::state::{Point2, Vec2};
 
 /// Inviscid plane stagnation-point flow towards a wall through `origin` with unit wall normal
@@ -57,24 +57,21 @@ impl Stagnation {
     }
 }
 
-impl CarrierField for Stagnation {
+impl PotentialFlow for Stagnation {
     #[inline]
-    fn sample(&self, p: &Point2) -> GasSample {
-        GasSample {
-            velocity: self.velocity(p),
-            density: self.density,
-            viscosity: self.viscosity,
-        }
+    fn velocity_at(&self, p: &Point2) -> Vec2 {
+        self.velocity(p)
     }
     #[inline]
-    fn vorticity(&self, _p: &Point2) -> f64 {
-        0.0
+    fn gas(&self) -> (f64, f64) {
+        (self.density, self.viscosity)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::carrier::CarrierField;
     use crate::carrier::testing::{curl, divergence};
 
     #[test]

@@ -1,6 +1,6 @@
 //! Uniform (plug) flow: the same gas state everywhere.
 
-use super::{CarrierField, GasSample};
+use super::PotentialFlow;
 use crate::state::{Point2, Vec2};
 
 /// Uniform gas flow with velocity `velocity` (m/s), density `density` (kg/m³) and dynamic
@@ -27,24 +27,21 @@ impl Uniform {
     }
 }
 
-impl CarrierField for Uniform {
+impl PotentialFlow for Uniform {
     #[inline]
-    fn sample(&self, _p: &Point2) -> GasSample {
-        GasSample {
-            velocity: self.velocity,
-            density: self.density,
-            viscosity: self.viscosity,
-        }
+    fn velocity_at(&self, _p: &Point2) -> Vec2 {
+        self.velocity
     }
     #[inline]
-    fn vorticity(&self, _p: &Point2) -> f64 {
-        0.0
+    fn gas(&self) -> (f64, f64) {
+        (self.density, self.viscosity)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::carrier::CarrierField;
 
     #[test]
     fn the_same_everywhere_and_irrotational() {
