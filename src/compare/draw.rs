@@ -149,20 +149,7 @@ impl HeatFigure<'_> {
                     Some(Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], c.filled()))
                 });
             chart.draw_series(cells).map_err(err)?;
-            for b in self.bodies {
-                chart
-                    .draw_series(std::iter::once(Polygon::new(
-                        b.clone(),
-                        RGBColor(200, 200, 200).filled(),
-                    )))
-                    .map_err(err)?;
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        b.clone(),
-                        BLACK.stroke_width(1),
-                    )))
-                    .map_err(err)?;
-            }
+            crate::record::plot::draw_bodies(&mut chart, self.bodies).map_err(err)?;
         }
         // Colour bar.
         let (lo, hi, log) = match self.scale {
@@ -284,20 +271,7 @@ where
             }
         }
     }
-    for b in &c.bodies {
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                b.clone(),
-                RGBColor(200, 200, 200).filled(),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                b.clone(),
-                BLACK.stroke_width(1),
-            )))
-            .map_err(err)?;
-    }
+    crate::record::plot::draw_bodies(&mut chart, &c.bodies).map_err(err)?;
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))

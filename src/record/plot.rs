@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::collect::ParticleResult;
@@ -124,24 +125,7 @@ impl Picture {
                     .map_err(err)?;
             }
         }
-        for b in &self.bodies {
-            let mut pts = b.clone();
-            if let Some(first) = pts.first().copied() {
-                pts.push(first);
-            }
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    b.clone(),
-                    RGBColor(190, 190, 190).filled(),
-                )))
-                .map_err(err)?;
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    pts,
-                    BLACK.stroke_width(1),
-                )))
-                .map_err(err)?;
-        }
+        draw_bodies(&mut chart, &self.bodies).map_err(err)?;
         chart
             .draw_series(
                 self.impacts
@@ -179,6 +163,28 @@ impl Picture {
         root.present().map_err(err)?;
         Ok(())
     }
+}
+
+/// Bodies as grey filled outlines with a black edge, on a chart in metres.
+pub fn draw_bodies<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    bodies: &[Vec<(f64, f64)>],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for b in bodies {
+        let mut edge = b.clone();
+        if let Some(first) = edge.first().copied() {
+            edge.push(first);
+        }
+        chart.draw_series(std::iter::once(Polygon::new(
+            b.clone(),
+            RGBColor(200, 200, 200).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            edge,
+            BLACK.stroke_width(1),
+        )))?;
+    }
+    Ok(())
 }
 
 /// Diverging colour for `s` ∈ [−1, 1]: blue (clockwise, ω < 0) – grey – red (counter-clockwise).
