@@ -286,3 +286,19 @@ fn an_explicit_step_beyond_the_stability_limit_is_warned_about_and_ends_failed_w
         "{why}"
     );
 }
+
+#[test]
+fn impacts_per_body_add_up_to_the_total_even_when_impacts_are_not_recorded() {
+    let world = World::build(&small_channel()).unwrap();
+    let mut opts = run_opts(2);
+    opts.collect.impacts = false;
+    let s = run(&world, &opts, Vec::new()).unwrap();
+    assert!(s.impacts.total > 0);
+    assert_eq!(
+        s.impacts.per_body.values().sum::<u64>(),
+        s.impacts.total,
+        "{:?}",
+        s.impacts.per_body
+    );
+    assert_eq!(s.impacts.per_body.len(), 2, "both channel walls are hit");
+}

@@ -68,6 +68,8 @@ pub struct ParticleResult {
     pub samples: Vec<Sample>,
     pub impacts: Vec<ImpactEvent>,
     pub residence: Vec<Residence>,
+    /// Impacts per body, `(body index, count)`, counted whether or not `impacts` are kept.
+    pub impacts_by_body: Vec<(usize, u32)>,
 }
 
 /// What to collect.
@@ -88,6 +90,7 @@ pub struct Collector {
     samples: Vec<Sample>,
     impacts: Vec<ImpactEvent>,
     residence: Vec<Residence>,
+    impacts_by_body: Vec<(usize, u32)>,
     steps_since_sample: u32,
     next_sample_t: f64,
     impacts_seen: u32,
@@ -101,6 +104,7 @@ impl Collector {
             samples: Vec::new(),
             impacts: Vec::new(),
             residence: Vec::new(),
+            impacts_by_body: Vec::new(),
             steps_since_sample: 0,
             next_sample_t: 0.0,
             impacts_seen: 0,
@@ -117,6 +121,7 @@ impl Collector {
             samples: self.samples,
             impacts: self.impacts,
             residence: self.residence,
+            impacts_by_body: self.impacts_by_body,
         }
     }
 
@@ -226,6 +231,7 @@ impl Observer for Collector {
         self.samples.clear();
         self.impacts.clear();
         self.residence.clear();
+        self.impacts_by_body.clear();
         self.steps_since_sample = 0;
         self.impacts_seen = 0;
         if let Some(Sampling::EveryDt(dt)) = self.spec.sampling {
@@ -267,6 +273,14 @@ impl Observer for Collector {
     }
 
     fn impact(&mut self, event: &ImpactEvent, before: &ParticleState, after: &ParticleState) {
+        match self
+            .impacts_by_body
+            .iter_mut()
+            .find(|(b, _)| *b == event.body)
+        {
+            Some((_, n)) => *n += 1,
+            None => self.impacts_by_body.push((event.body, 1)),
+        }
         if self.spec.impacts {
             self.impacts.push(*event);
         }

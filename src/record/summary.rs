@@ -112,12 +112,12 @@ impl Summary {
             self.impacts.particles_with_repeat_impacts += 1;
         }
         self.impacts.total += u64::from(o.impacts);
-        for e in &r.impacts {
+        for &(body, n) in &r.impacts_by_body {
             *self
                 .impacts
                 .per_body
-                .entry(world.bodies[e.body].name.clone())
-                .or_default() += 1;
+                .entry(world.bodies[body].name.clone())
+                .or_default() += u64::from(n);
         }
         self.steps += o.steps;
         let f = &mut self.fates;
