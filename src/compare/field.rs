@@ -53,11 +53,7 @@ impl Fields {
 
     /// Centre of cell (ix, iy) (m).
     pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
-        let (dx, dy) = self.grid.spacing();
-        (
-            self.grid.min.x + (ix as f64 + 0.5) * dx,
-            self.grid.min.y + (iy as f64 + 0.5) * dy,
-        )
+        self.grid.centre(ix, iy)
     }
 }
 

@@ -34,17 +34,13 @@ impl GridSpec {
         )
     }
 
-    /// Index `iy * nx + ix` of the cell that holds `p`, if inside.
-    #[inline]
-    pub fn cell(&self, p: &Point2) -> Option<u32> {
+    /// Centre of cell (ix, iy) (m).
+    pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
         let (dx, dy) = self.spacing();
-        let fx = (p.x - self.min.x) / dx;
-        let fy = (p.y - self.min.y) / dy;
-        if !(fx >= 0.0 && fy >= 0.0) {
-            return None;
-        }
-        let (ix, iy) = (fx as usize, fy as usize);
-        (ix < self.nx && iy < self.ny).then(|| (iy * self.nx + ix) as u32)
+        (
+            self.min.x + (ix as f64 + 0.5) * dx,
+            self.min.y + (iy as f64 + 0.5) * dy,
+        )
     }
 }
 

@@ -133,15 +133,6 @@ impl ConcentrationGrid {
         }
     }
 
-    /// Centre of cell (ix, iy) (m).
-    pub fn centre(&self, ix: usize, iy: usize) -> (f64, f64) {
-        let (dx, dy) = self.grid.spacing();
-        (
-            self.grid.min.x + (ix as f64 + 0.5) * dx,
-            self.grid.min.y + (iy as f64 + 0.5) * dy,
-        )
-    }
-
     fn fields_of(&self, dt: &[f64], vdt: &[Vec2]) -> Fields {
         let k = self.scale();
         Fields {
