@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use ricochet::io::vtkhdf::{GridContents, read_image_data, read_unstructured_grid};
+use ricochet::io::vtkhdf::{GridContents, read_cell_surface, read_unstructured_grid};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ricochet");
 /// Particles per chunk in these runs: small, so that every rank gets several chunks.
@@ -141,8 +141,8 @@ fn impacts(path: &Path) -> Vec<Vec<u64>> {
 
 /// The concentration arrays, as bits.
 fn concentration(path: &Path) -> BTreeMap<String, Vec<u64>> {
-    let c = read_image_data(path).unwrap();
-    c.point_data
+    let c = read_cell_surface(path).unwrap();
+    c.cell_data
         .into_iter()
         .map(|(k, a)| (k, a.values.iter().map(|v| v.to_bits()).collect()))
         .collect()
@@ -251,7 +251,7 @@ fn assert_partial(out: &Path) -> u64 {
     assert_eq!(t.complete, Some(0), "trajectories marked incomplete");
     let i = read_unstructured_grid(&out.join("impacts.hdf")).unwrap();
     assert_eq!(i.complete, Some(0), "impacts marked incomplete");
-    assert!(read_image_data(&out.join("concentration.hdf")).is_ok());
+    assert!(read_cell_surface(&out.join("concentration.hdf")).is_ok());
     t.types.len() as u64
 }
 

@@ -12,7 +12,7 @@ use common::{parse_scene, shipped};
 use ricochet::carrier::grid::{GasDefaults, GridField};
 use ricochet::carrier::{CarrierField, PotentialCylinder};
 use ricochet::inject::Injector;
-use ricochet::io::vtkhdf::{ImageGrid, read_image_data, read_unstructured_grid};
+use ricochet::io::vtkhdf::{ImageGrid, read_cell_surface, read_unstructured_grid};
 use ricochet::scene::Scene;
 use ricochet::state::{Point2, Vec2};
 use ricochet::world::World;
@@ -134,22 +134,76 @@ max = [0.7, 0.05]
     let scene = parse_scene(text, "uniform.toml");
     let dir = tempfile::tempdir().unwrap();
     common::run_quietly(&scene, dir.path(), 1).unwrap();
-    let img = read_image_data(&dir.path().join("c.hdf")).unwrap();
-    let c = &img.point_data["concentration"].values;
+    let img = read_cell_surface(&dir.path().join("c.hdf")).unwrap();
+    let c = &img.cell_data["concentration"].values;
     assert_eq!(c.len(), 25 * 20);
     for v in c {
         assert!((v - 1.0).abs() < 1e-9, "n/n_inf = {v}");
     }
     assert!(
-        img.point_data["concentration_reflected"]
+        img.cell_data["concentration_reflected"]
             .values
             .iter()
             .all(|&v| v == 0.0)
     );
-    let vel = &img.point_data["velocity"].values;
+    let vel = &img.cell_data["velocity"].values;
     assert!(
         vel.chunks(3)
             .all(|u| (u[0] - 10.0).abs() < 1e-9 && u[1].abs() < 1e-9)
+    );
+}
+
+/// S2's concentration file: its cells are the scene's grid cells (corners from `min` to
+/// `max`), flat just below z = 0 (10⁻⁶ of the larger side), and the cells whose centre lies in
+/// the cylinder (r < R) are marked `inside_body = 1` with NaN in every field; the others hold
+/// finite values. The marked cells cover πR² to within the cells along the outline.
+#[test]
+fn concentration_lies_on_the_scene_cells_below_zero_with_the_body_marked() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = cylinder_with(100);
+    common::run_quietly(&scene, dir.path(), 2).unwrap();
+    let path = dir.path().join("concentration.hdf");
+    let c = read_cell_surface(&path).unwrap();
+    let g = scene.output.concentration.as_ref().unwrap().grid;
+    let s = c.surface;
+    assert_eq!((s.nx, s.ny, s.min, s.max), (g.nx, g.ny, g.min, g.max));
+    let side = (g.max.x - g.min.x).max(g.max.y - g.min.y);
+    assert!(
+        s.z < 0.0 && (s.z + 1e-6 * side).abs() < 1e-18,
+        "z = {}",
+        s.z
+    );
+    let r = 0.05; // configs/cylinder.toml: radius 0.05 m at the origin
+    let (dx, dy) = (
+        (g.max.x - g.min.x) / g.nx as f64,
+        (g.max.y - g.min.y) / g.ny as f64,
+    );
+    let mask = &c.cell_data["inside_body"].values;
+    let mut inside = 0;
+    for (k, &m) in mask.iter().enumerate() {
+        let x = g.min.x + (k % g.nx) as f64 * dx + 0.5 * dx;
+        let y = g.min.y + (k / g.nx) as f64 * dy + 0.5 * dy;
+        let expect = x.hypot(y) < r;
+        assert_eq!(m, f64::from(u8::from(expect)), "cell {k} at ({x}, {y})");
+        inside += usize::from(expect);
+        for (name, a) in &c.cell_data {
+            let v = &a.values[k * a.components..(k + 1) * a.components];
+            if name == "inside_body" {
+                continue;
+            }
+            assert_eq!(v.iter().all(|x| x.is_nan()), expect, "{name} at cell {k}");
+            assert!(
+                expect || v.iter().all(|x| x.is_finite()),
+                "{name} at cell {k}"
+            );
+        }
+    }
+    let area = inside as f64 * dx * dy;
+    let circle = std::f64::consts::PI * r * r;
+    // Cells along the outline: at most its length times half a cell diagonal either way.
+    assert!(
+        (area - circle).abs() < std::f64::consts::TAU * r * dx,
+        "{area} vs {circle}"
     );
 }
 

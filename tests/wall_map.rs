@@ -9,7 +9,7 @@ use common::{parse_scene, shipped_text};
 
 use ricochet::erosion::ErosionWall;
 use ricochet::erosion::models::{dnv, oka};
-use ricochet::io::vtkhdf::{read_image_data, read_unstructured_grid};
+use ricochet::io::vtkhdf::{read_cell_surface, read_unstructured_grid};
 
 /// Mass flow of the injector (kg/s per metre of span).
 const MASS_FLOW: f64 = 0.02;
@@ -123,8 +123,8 @@ ny = 5
 "#
     );
     let dir = run(&text, "free_stream.toml");
-    let c = read_image_data(&dir.path().join("concentration.hdf")).unwrap();
-    let m = &c.point_data["mass_concentration"].values;
+    let c = read_cell_surface(&dir.path().join("concentration.hdf")).unwrap();
+    let m = &c.cell_data["mass_concentration"].values;
     let expected = MASS_FLOW / (10.0 * 0.5);
     // Columns 1..9 (the first holds the injection line's half cell): ρ_m = ṁ/(U H) within the
     // sampling noise of 500 particles over 5 rows.

@@ -261,6 +261,9 @@ pub struct Comparison {
     pub bodies: Vec<Vec<(f64, f64)>>,
     /// The domain of scene A (m).
     pub domain: ((f64, f64), (f64, f64)),
+    /// Per grid cell: 1 if its centre lies inside a body of scene A
+    /// ([`crate::record::files::inside_body_mask`]).
+    pub inside_body: Vec<u8>,
     /// The same particles' first impacts in A and B.
     pub first_impact_difference: FirstImpactDifference,
     /// The scene files' texts and paths (A, B), for provenance.
@@ -445,6 +448,7 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
         particles: n,
         particles_scale: opts.particles_scale,
         bodies,
+        inside_body: crate::record::files::inside_body_mask(&grid, &wa.walls),
         domain: (
             (wa.domain.min.x, wa.domain.min.y),
             (wa.domain.max.x, wa.domain.max.y),

@@ -5,13 +5,14 @@ use std::path::{Path, PathBuf};
 
 use super::{Case, Comparison, table};
 use crate::io::atomic::write_file;
-use crate::io::vtkhdf::{ImageGrid, write_image_data};
+use crate::io::vtkhdf::{SurfaceArray, write_cell_surface};
 use crate::io::{IoError, Provenance};
 use crate::plot::colour::RGBColor;
 use crate::plot::heat::{Cells, HeatFigure, Scale};
 use crate::plot::trajectories::{Layer, Overlay, Picture};
 use crate::plot::{self, PlotError};
 use crate::record::collect::GridSpec;
+use crate::record::files::{blank_inside, concentration_surface};
 
 /// Why a file of a comparison was not written (each names its file).
 #[derive(Debug, thiserror::Error)]
@@ -50,37 +51,43 @@ pub enum FieldsOutput {
     NotAvailable(String),
 }
 
-/// Write cell-centred fields `arrays` (name, values in `iy * nx + ix` order) on `grid` to a
-/// VTKHDF 1.0 ImageData file at `path` with [`write_image_data`]: one
-/// ImageData node per grid cell, at the cell centre (origin = centre of cell (0, 0), spacing =
-/// cell size), every array a scalar `PointData` array (README "Fields on a grid (ImageData)").
+/// Write cell fields `arrays` (name, values in `iy * nx + ix` order) on `grid` to `path` as
+/// the run's concentration file is written ([`crate::record::files::write_concentration`]): a
+/// flat grid of the cells just below z = 0, one float64 cell array per field, NaN in the cells
+/// `inside_body` marks, and the `inside_body` array itself.
 pub fn write_fields(
     path: &Path,
     grid: &GridSpec,
     arrays: &[(&str, &[f64])],
+    inside_body: &[u8],
     provenance: &Provenance,
 ) -> Result<FieldsOutput, OutputError> {
     let n = grid.nx * grid.ny;
-    if let Some((name, a)) = arrays.iter().find(|(_, a)| a.len() != n) {
+    let lengths = arrays
+        .iter()
+        .map(|(name, a)| (*name, a.len()))
+        .chain([("inside_body", inside_body.len())]);
+    if let Some((name, len)) = lengths.into_iter().find(|&(_, len)| len != n) {
         return Err(OutputError::FieldLength {
             path: path.to_path_buf(),
             name: name.to_string(),
-            len: a.len(),
+            len,
             cells: n,
         });
     }
-    let (dx, dy) = grid.spacing();
-    let image = ImageGrid::planar(
-        grid.min.x + 0.5 * dx,
-        grid.min.y + 0.5 * dy,
-        dx,
-        dy,
-        grid.nx,
-        grid.ny,
-    );
-    let point_arrays: Vec<(&str, usize, &[f64])> =
-        arrays.iter().map(|&(name, v)| (name, 1, v)).collect();
-    let written = write_image_data(path, &image, &point_arrays, provenance)?;
+    let blanked: Vec<Vec<f64>> = arrays
+        .iter()
+        .map(|(_, v)| blank_inside(v, 1, inside_body))
+        .collect();
+    let mask: Vec<f64> = inside_body.iter().map(|&m| f64::from(m)).collect();
+    let mut cell_arrays: Vec<SurfaceArray<'_>> = arrays
+        .iter()
+        .zip(&blanked)
+        .map(|(&(name, _), v)| SurfaceArray::f64(name, 1, v))
+        .collect();
+    cell_arrays.push(SurfaceArray::u8("inside_body", &mask));
+    let surface = concentration_surface(grid);
+    let written = write_cell_surface(path, &surface, &cell_arrays, provenance)?;
     Ok(FieldsOutput::Written(written))
 }
 
@@ -199,7 +206,13 @@ fn write_concentration(c: &Comparison, dir: &Path) -> Result<FieldsOutput, Outpu
             c.normalisation
         ),
     ));
-    write_fields(&dir.join("concentration.hdf"), &c.grid, &arrays, &prov)
+    write_fields(
+        &dir.join("concentration.hdf"),
+        &c.grid,
+        &arrays,
+        &c.inside_body,
+        &prov,
+    )
 }
 
 /// The heat-map cells of a concentration grid.

@@ -3,7 +3,8 @@
 //! - trajectories: one VTK_POLY_LINE cell per particle, points in time order (injection, the
 //!   scene's samples, both sides of every impact, the end), so a line never cuts through a wall;
 //! - impacts: one VTK_VERTEX cell per impact at the contact point, with the full impact record;
-//! - concentration: VTKHDF ImageData of [`super::concentration`] at the cell centres.
+//! - concentration: the fields of [`super::concentration`] as cell data on the grid's cells
+//!   (a flat VTKHDF UnstructuredGrid of quads just below z = 0, NaN inside bodies).
 //!
 //! Trajectories and impacts stream chunk by chunk ([`UnstructuredGridWriter`], which buffers
 //! and writes out in large batches); the file under its final name appears by rename, and a run
@@ -19,13 +20,15 @@ use super::{RecordError, Recorder};
 use crate::inject::Injector;
 use crate::io::Provenance;
 use crate::io::vtkhdf::{
-    ArrayData, CellBatch, GridLayout, ImageGrid, ScalarType, UnstructuredGridWriter,
-    write_image_data,
+    ArrayData, CellBatch, CellSurface, GridLayout, ScalarType, SurfaceArray,
+    UnstructuredGridWriter, write_cell_surface,
 };
 use crate::names::code_legend;
 use crate::record::collect::GridSpec;
 use crate::scene::Scene;
+use crate::state::Point2;
 use crate::track::{Fate, ImpactEvent};
+use crate::walls::Walls;
 
 /// How one array of a file is filled from a record of type `R`.
 pub(super) struct Column<R> {
@@ -287,6 +290,8 @@ impl Recorder for CellFileRecorder {
 pub struct ConcentrationRecorder {
     path: PathBuf,
     grid: ConcentrationGrid,
+    /// [`inside_body_mask`] of the grid (all 0 until [`Self::with_inside_body`]).
+    inside_body: Vec<u8>,
     provenance: Provenance,
 }
 
@@ -305,49 +310,93 @@ impl ConcentrationRecorder {
                 bytes: (grid.nx as u64 * grid.ny as u64).saturating_mul(48),
                 message: e.to_string(),
             })?;
+        let inside_body = vec![0; grid.grid.nx * grid.grid.ny];
         Ok(Self {
             path,
             grid,
+            inside_body,
             provenance,
         })
     }
+
+    /// Mark the cells whose centre lies inside a body of `walls` ([`inside_body_mask`]).
+    pub fn with_inside_body(mut self, walls: &Walls) -> Self {
+        self.inside_body = inside_body_mask(&self.grid.grid, walls);
+        self
+    }
 }
 
-/// Write the fields of `c` as VTKHDF ImageData at the cell centres of its grid.
+/// Per cell of `grid` (`iy·nx + ix` order): 1 if the cell's centre lies inside a solid body of
+/// `walls` ([`Walls::solid_body_at`]), else 0. The rule for cells a body outline crosses: the
+/// centre decides, so a body covers the cells whose centre it covers, and a cell with its
+/// centre in the fluid keeps its value (low by the covered fraction, see
+/// [`super::concentration`]). Open polylines (zero thickness) cover no cell.
+pub fn inside_body_mask(grid: &GridSpec, walls: &Walls) -> Vec<u8> {
+    let mut mask = Vec::with_capacity(grid.nx * grid.ny);
+    for iy in 0..grid.ny {
+        for ix in 0..grid.nx {
+            let (x, y) = grid.centre(ix, iy);
+            let inside = walls.solid_body_at(&Point2::new(x, y)).is_some();
+            mask.push(u8::from(inside));
+        }
+    }
+    mask
+}
+
+/// `values` (`components` per cell) with every tuple of a cell the mask marks set to NaN.
+pub fn blank_inside(values: &[f64], components: usize, mask: &[u8]) -> Vec<f64> {
+    values
+        .chunks(components)
+        .zip(mask)
+        .flat_map(|(v, &m)| v.iter().map(move |&x| if m == 1 { f64::NAN } else { x }))
+        .collect()
+}
+
+/// The surface a concentration file of `grid` lies on: its cells, just below z = 0.
+pub fn concentration_surface(grid: &GridSpec) -> CellSurface {
+    CellSurface::below_zero(grid.min, grid.max, grid.nx, grid.ny)
+}
+
+/// Write the fields of `c` as a flat grid of its cells with cell data
+/// ([`crate::io::vtkhdf::surface`]: the scene's cells, just below z = 0). Cells whose centre
+/// lies inside a body (`inside_body[k] = 1`, [`inside_body_mask`]) hold NaN in every field
+/// and 1 in the `inside_body` array.
 pub fn write_concentration(
     path: &Path,
     c: &ConcentrationGrid,
+    inside_body: &[u8],
     provenance: &Provenance,
 ) -> Result<PathBuf, RecordError> {
-    let g = c.grid;
-    let (dx, dy) = g.spacing();
-    let image = ImageGrid::planar(g.min.x + 0.5 * dx, g.min.y + 0.5 * dy, dx, dy, g.nx, g.ny);
     let flat3 =
         |v: &[crate::state::Vec2]| v.iter().flat_map(|u| [u.x, u.y, 0.0]).collect::<Vec<f64>>();
     let (inc, refl, tot) = (c.incident(), c.reflected(), c.total());
-    let (vi, vr, vt) = (
-        flat3(&inc.velocity),
-        flat3(&refl.velocity),
-        flat3(&tot.velocity),
-    );
-    let mass = c.mass_concentration();
-    let mut arrays: Vec<(&str, usize, &[f64])> = vec![
-        ("concentration", 1, &tot.concentration),
-        ("concentration_incident", 1, &inc.concentration),
-        ("concentration_reflected", 1, &refl.concentration),
-        ("velocity", 3, &vt),
-        ("velocity_incident", 3, &vi),
-        ("velocity_reflected", 3, &vr),
+    let mut fields: Vec<(&str, usize, Vec<f64>)> = vec![
+        ("concentration", 1, tot.concentration),
+        ("concentration_incident", 1, inc.concentration),
+        ("concentration_reflected", 1, refl.concentration),
+        ("velocity", 3, flat3(&tot.velocity)),
+        ("velocity_incident", 3, flat3(&inc.velocity)),
+        ("velocity_reflected", 3, flat3(&refl.velocity)),
     ];
-    if let Some(m) = &mass {
-        arrays.push(("mass_concentration", 1, m));
+    if let Some(m) = c.mass_concentration() {
+        fields.push(("mass_concentration", 1, m));
     }
+    for f in &mut fields {
+        f.2 = blank_inside(&f.2, f.1, inside_body);
+    }
+    let mask: Vec<f64> = inside_body.iter().map(|&m| f64::from(m)).collect();
+    let mut arrays: Vec<SurfaceArray<'_>> = fields
+        .iter()
+        .map(|(name, k, v)| SurfaceArray::f64(name, *k, v))
+        .collect();
+    arrays.push(SurfaceArray::u8("inside_body", &mask));
     let mut prov = provenance.clone();
     prov.extra
         .push(("normalisation".into(), c.normalisation.describe().into()));
     prov.extra
         .push(("particles".into(), c.particles.to_string()));
-    Ok(write_image_data(path, &image, &arrays, &prov)?)
+    let surface = concentration_surface(&c.grid);
+    Ok(write_cell_surface(path, &surface, &arrays, &prov)?)
 }
 
 impl Recorder for ConcentrationRecorder {
@@ -357,7 +406,8 @@ impl Recorder for ConcentrationRecorder {
     }
 
     fn finish(self: Box<Self>, _summary: &Summary) -> Result<Vec<(String, PathBuf)>, RecordError> {
-        let path = write_concentration(&self.path, &self.grid, &self.provenance)?;
+        let path =
+            write_concentration(&self.path, &self.grid, &self.inside_body, &self.provenance)?;
         Ok(vec![("concentration".into(), path)])
     }
 }
@@ -391,6 +441,11 @@ pub fn recorders_for(scene: &Scene, out_dir: &Path) -> Result<Vec<Box<dyn Record
             .collect::<Option<Vec<f64>>>();
         if let Some(m) = per_particle {
             r.grid = r.grid.with_mass_flows(m);
+        }
+        let defs: Vec<_> = scene.bodies.iter().map(|b| b.def.clone()).collect();
+        // The scene loader validated every body, so this cannot fail.
+        if let Ok(walls) = Walls::new(&defs) {
+            r = r.with_inside_body(&walls);
         }
         v.push(Box::new(r));
     }

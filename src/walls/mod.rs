@@ -164,6 +164,16 @@ impl Walls {
         self.bodies.get(i)
     }
 
+    /// The first solid body (circle, rectangle, polygon) whose inside holds `p`: signed
+    /// distance to its surface < 0, so a point on the surface is outside. An open polyline has
+    /// no inside and never holds a point.
+    pub fn solid_body_at(&self, p: &Point2) -> Option<usize> {
+        let q = Aabb::new(*p, *p);
+        self.bodies
+            .iter()
+            .position(|b| b.is_solid() && b.meets(&q) && b.project(p).distance < 0.0)
+    }
+
     /// Axis-aligned bounds `(min, max)` of all bodies (m); `None` without bodies.
     pub fn aabb(&self) -> Option<(Point2, Point2)> {
         let mut it = self.bodies.iter();

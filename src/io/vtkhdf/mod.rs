@@ -16,6 +16,7 @@
 //! | `h5` | the HDF5 building blocks (root group, string attributes, growing datasets) |
 //! | [`writer`] | [`UnstructuredGridWriter`] (streaming) and [`write_image_data`] |
 //! | [`reader`] | [`read_unstructured_grid`] and [`read_image_data`] |
+//! | [`surface`] | a flat grid of cells with cell data, as an `UnstructuredGrid` of quads ([`write_cell_surface`], [`read_cell_surface`]): the concentration files |
 //!
 //! # Writers
 //! - [`UnstructuredGridWriter`]: streaming, one partition; cells (poly-lines, vertices) are
@@ -59,14 +60,18 @@ pub mod batch;
 mod h5;
 pub mod reader;
 pub mod schema;
+pub mod surface;
 pub mod writer;
 
 pub use crate::io::{IoError, Provenance};
 pub use batch::{ArrayData, CellBatch};
 pub use reader::{GridContents, ImageContents, ReadArray, read_image_data, read_unstructured_grid};
 pub use schema::{
-    ArraySpec, CellType, GridLayout, ImageGrid, ScalarType, VTK_LINE, VTK_POLY_LINE, VTK_VERTEX,
-    VtkType,
+    ArraySpec, CellType, GridLayout, ImageGrid, ScalarType, VTK_LINE, VTK_POLY_LINE, VTK_QUAD,
+    VTK_VERTEX, VtkType,
+};
+pub use surface::{
+    CellSurface, SurfaceArray, SurfaceContents, read_cell_surface, write_cell_surface,
 };
 pub use writer::{
     DEFAULT_BUFFER_POINTS, UnstructuredGridWriter, write_image_data, write_unstructured_grid,

@@ -10,6 +10,8 @@ pub const VTK_VERTEX: u8 = 1;
 pub const VTK_POLY_LINE: u8 = 4;
 /// VTK cell type code of a line (a straight segment between two points).
 pub const VTK_LINE: u8 = 3;
+/// VTK cell type code of a quadrilateral (four corners in order around it).
+pub const VTK_QUAD: u8 = 9;
 
 /// Rows per chunk of every resizable dataset (a chunk of `Points` is 8192 × 3 float64 = 192 KiB).
 pub(crate) const CHUNK_ROWS: usize = 8192;
