@@ -77,7 +77,11 @@ pub fn write_fields(
     }
     let blanked: Vec<Vec<f64>> = arrays
         .iter()
-        .map(|(_, v)| blank_inside(v, 1, inside_body))
+        .map(|(_, v)| {
+            let mut v = v.to_vec();
+            blank_inside(&mut v, 1, inside_body);
+            v
+        })
         .collect();
     let mask: Vec<f64> = inside_body.iter().map(|&m| f64::from(m)).collect();
     let mut cell_arrays: Vec<SurfaceArray<'_>> = arrays

@@ -343,13 +343,15 @@ pub fn inside_body_mask(grid: &GridSpec, walls: &Walls) -> Vec<u8> {
     mask
 }
 
-/// `values` (`components` per cell) with every tuple of a cell the mask marks set to NaN.
-pub fn blank_inside(values: &[f64], components: usize, mask: &[u8]) -> Vec<f64> {
-    values
-        .chunks(components)
+/// Set to NaN every tuple of `values` (`components` per cell) whose cell the mask marks.
+pub fn blank_inside(values: &mut [f64], components: usize, mask: &[u8]) {
+    for (v, _) in values
+        .chunks_mut(components)
         .zip(mask)
-        .flat_map(|(v, &m)| v.iter().map(move |&x| if m == 1 { f64::NAN } else { x }))
-        .collect()
+        .filter(|&(_, &m)| m == 1)
+    {
+        v.fill(f64::NAN);
+    }
 }
 
 /// The surface a concentration file of `grid` lies on: its cells, just below z = 0.
@@ -382,7 +384,7 @@ pub fn write_concentration(
         fields.push(("mass_concentration", 1, m));
     }
     for f in &mut fields {
-        f.2 = blank_inside(&f.2, f.1, inside_body);
+        blank_inside(&mut f.2, f.1, inside_body);
     }
     let mask: Vec<f64> = inside_body.iter().map(|&m| f64::from(m)).collect();
     let mut arrays: Vec<SurfaceArray<'_>> = fields

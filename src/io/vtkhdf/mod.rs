@@ -23,6 +23,8 @@
 //!   appended in batches ([`CellBatch`]); every dataset is resizable and chunked with shuffle +
 //!   deflate, so memory stays bounded for any number of cells (the writer keeps only counters).
 //! - [`write_image_data`]: a VTKHDF 1.0 `ImageData` file in one call.
+//! - [`write_cell_surface`]: a flat grid of cells with cell data, as a VTKHDF 1.0
+//!   `UnstructuredGrid` of VTK_QUAD cells sharing their corners, in one call.
 //!
 //! # Crash safety (temp file + rename)
 //! A writer works on `<final>.tmp` beside the final path, e.g. `out.hdf.tmp`, and the final name

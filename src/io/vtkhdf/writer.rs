@@ -391,8 +391,8 @@ pub fn write_unstructured_grid(
 /// on (1, ny, nx) ("Error H5Dread") and reads only (ny, nx). Both read nz = 2. [`read_image_data`](super::read_image_data)
 /// folds two identical layers back into nz = 1, so the round trip is exact.
 ///
-/// Cell-averaged fields (concentration) are written as point data on a grid whose nodes are
-/// the cell centres: `origin` is the first cell's centre and `spacing` the cell size.
+/// Node fields only (a gridded carrier field); cell fields such as the concentration are
+/// written by [`write_cell_surface`](super::write_cell_surface).
 /// Values are written as given (the caller ensures they are finite).
 pub fn write_image_data(
     path: &Path,
