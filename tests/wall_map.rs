@@ -204,3 +204,67 @@ fn compare_gives_the_wear_the_walls_file_holds() {
         assert!(*xs.last().unwrap() < perimeter && xs[0] > 0.0);
     }
 }
+
+/// `compare` on flat walls (the channel: two polylines): the reference comes from the box of
+/// both walls (R = the half gap), and the wear of A (spin) and B (no spin) is what each scene's
+/// own `bodies.hdf` holds, element by element — the lower wall's elements first, then the upper
+/// wall's, each polyline piece one element for both its faces — with the picture drawn.
+#[test]
+fn compare_on_channel_walls_gives_each_scene_its_walls_file() {
+    let shrink = |name: &str| shipped_text(name).replace("count = 400", "count = 40");
+    let (ta, tb) = (shrink("channel_erosion"), shrink("channel_erosion_no_spin"));
+    let (a, b) = (
+        parse_scene(&ta, "channel_erosion.toml"),
+        parse_scene(&tb, "channel_erosion_no_spin.toml"),
+    );
+    let opts = ricochet::compare::CompareOptions {
+        threads: 2,
+        ..Default::default()
+    };
+    let c = ricochet::compare::compare(&a, &b, &opts).unwrap();
+    assert!((c.reference.length - 0.005).abs() < 1e-15, "{:?}", c.reference);
+    assert_eq!((c.reference.axis_y, c.reference.leading_edge_x), (0.0, 0.0));
+    let rows = ricochet::compare::table::rows(&c);
+    for (case, text, file) in [
+        (&c.a, &ta, "channel_erosion.toml"),
+        (&c.b, &tb, "channel_erosion_no_spin.toml"),
+    ] {
+        let dir = run(text, file);
+        let walls = read_unstructured_grid(&dir.path().join("bodies.hdf")).unwrap();
+        let length = &walls.cell_data["length"].values;
+        let body = &walls.cell_data["body_id"].values;
+        // 1 m walls in 1 cm elements: 100 on the lower wall (body 0), then 100 on the upper.
+        assert_eq!(length.len(), 200);
+        assert!(body[..100].iter().all(|&b| b == 0.0) && body[100..].iter().all(|&b| b == 1.0));
+        for e in &case.erosion {
+            let rate = &walls.cell_data[&format!("erosion_{}", e.model)].values;
+            let total: f64 = rate.iter().zip(length).map(|(r, l)| r * l).sum();
+            assert!(total > 0.0, "{file} {}: the walls wear", e.model);
+            assert!(
+                (e.total - total).abs() <= 1e-12 * total,
+                "{file} {}: {} vs {total}",
+                e.model,
+                e.total
+            );
+            assert_eq!(e.rate, *rate, "{file} {}", e.model);
+            // Positions along the walls: the upper wall's elements from 1 m on.
+            assert!((e.along[0] - 0.005).abs() < 1e-12 && (e.along[100] - 1.005).abs() < 1e-12);
+        }
+    }
+    for (ea, eb) in c.a.erosion.iter().zip(&c.b.erosion) {
+        let key = format!("erosion_{}_total", ea.model);
+        let r = rows.iter().find(|r| r.key == key).expect("a row per model");
+        assert_eq!((r.a, r.b), (Some(ea.total), Some(eb.total)));
+        assert!((r.a_minus_b.unwrap() - (ea.total - eb.total)).abs() <= 1e-12 * ea.total);
+        let chart = ricochet::compare::output::erosion_chart(&c, &ea.model).expect("a chart");
+        let diff: Vec<f64> = chart.series[2].points.iter().map(|p| p.1).collect();
+        let expected: Vec<f64> = ea.rate.iter().zip(&eb.rate).map(|(x, y)| x - y).collect();
+        assert_eq!(diff, expected);
+    }
+    let out = tempfile::tempdir().unwrap();
+    let (written, _) = ricochet::compare::output::write_all(&c, out.path()).unwrap();
+    for m in ["dnv", "oka", "finnie"] {
+        let p = out.path().join(format!("erosion_{m}.svg"));
+        assert!(p.is_file() && written.iter().any(|(_, w)| w == &p), "{m}");
+    }
+}

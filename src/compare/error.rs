@@ -45,7 +45,10 @@ pub enum CompareError {
         scene.display()
     )]
     NoBody { scene: PathBuf },
-    #[error("{}: body 0 has no height: cannot take R from it", scene.display())]
+    #[error(
+        "{}: the bodies have no extent (body 0 and the box of all bodies have neither height nor width): cannot take R from them",
+        scene.display()
+    )]
     FlatBody { scene: PathBuf },
 }
 

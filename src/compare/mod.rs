@@ -14,6 +14,10 @@
 //! Body 0 of scene A is the reference body. From its bounding box: the leading edge x_le (its
 //! smallest x), the length scale R (half its height: the radius of a circle), the axis y_c and
 //! the crossing station x_c (the centre of the box). For S2: x_le = −R, x_c = 0, y_c = 0.
+//! A body 0 with no height (a flat wall, e.g. a channel wall) gives them from the box of all
+//! the scene's bodies instead: for the channel of `configs/channel_erosion.toml` R is the half
+//! gap (5 mm), y_c its axis, x_le the walls' start and x_c their middle. If that box has no
+//! height either (one flat plate), R is half its width.
 //!
 //! ## Definitions of the table
 //!
@@ -36,6 +40,7 @@ pub mod error;
 pub mod field;
 pub mod output;
 pub mod path;
+pub mod reference;
 pub mod stats;
 pub mod table;
 pub mod toml_terms;
@@ -58,6 +63,8 @@ use crate::world::World;
 pub use error::CompareError;
 use field::{Fields, Layer, Peak};
 use path::{PathObserver, ReflectedPath};
+pub use reference::Reference;
+use reference::reference_of;
 use stats::Distribution;
 
 /// Options of a comparison.
@@ -89,18 +96,6 @@ impl Default for CompareOptions {
             layer_threshold: 0.05,
         }
     }
-}
-
-/// The reference geometry taken from body 0 of scene A (m).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Reference {
-    /// Leading edge x_le (smallest x of the body).
-    pub leading_edge_x: f64,
-    /// Length scale R (half the body's height).
-    pub length: f64,
-    /// Axis y_c and crossing station x_c (centre of the body's bounding box).
-    pub axis_y: f64,
-    pub station_x: f64,
 }
 
 /// A trajectory for the pictures: particle id and (x, y, ω) per point.
@@ -453,25 +448,6 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
             (wa.domain.min.x, wa.domain.min.y),
             (wa.domain.max.x, wa.domain.max.y),
         ),
-    })
-}
-
-fn reference_of(world: &World, scene: &Scene) -> Result<Reference, CompareError> {
-    let body = world.walls.body(0).ok_or_else(|| CompareError::NoBody {
-        scene: scene.source.path.clone(),
-    })?;
-    let (lo, hi) = (body.aabb.mins, body.aabb.maxs);
-    let length = 0.5 * (hi.y - lo.y);
-    if length.is_nan() || length <= 0.0 {
-        return Err(CompareError::FlatBody {
-            scene: scene.source.path.clone(),
-        });
-    }
-    Ok(Reference {
-        leading_edge_x: lo.x,
-        length,
-        axis_y: 0.5 * (lo.y + hi.y),
-        station_x: 0.5 * (lo.x + hi.x),
     })
 }
 
