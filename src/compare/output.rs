@@ -117,6 +117,11 @@ pub fn write_all(c: &Comparison, dir: &Path) -> Result<Written, OutputError> {
     Ok((written, notes))
 }
 
+/// A case's name in a legend: its scene and impact model (two scenes often share a name).
+fn label(tag: &str, c: &Case) -> String {
+    format!("{tag}: {} ({})", c.scene_name, c.impact_model)
+}
+
 /// The erosion rate along the walls of A, B and A − B for one model both scenes name.
 pub fn erosion_chart(c: &Comparison, model: &str) -> Option<plot::curves::LineChart> {
     use plot::colour::{BLUE, GREEN, RED};
@@ -146,8 +151,8 @@ pub fn erosion_chart(c: &Comparison, model: &str) -> Option<plot::curves::LineCh
         y_range: (lo - pad, hi + pad),
         x_log: false,
         series: vec![
-            curve(format!("A: {}", c.a.scene_name), &a.rate, BLUE, false),
-            curve(format!("B: {}", c.b.scene_name), &b.rate, RED, false),
+            curve(label("A", &c.a), &a.rate, BLUE, false),
+            curve(label("B", &c.b), &b.rate, RED, false),
             curve("A − B".to_string(), &diff, GREEN, true),
         ],
     })
