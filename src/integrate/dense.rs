@@ -220,6 +220,43 @@ impl Step {
     }
 }
 
+impl Step {
+    /// The position part of the dense output as power-basis coefficients in θ,
+    /// `x(θ) = Σₖ c[k] θᵏ` (`[x, y]` per k, m), for the polynomial dense outputs:
+    /// Dormand–Prince (degree 4: `y0 + θ(r2 + r3) + θ²(r4 + r5 − r3) − θ³(r4 + 2 r5) + θ⁴ r5`,
+    /// Hairer's form expanded) and cubic Hermite (`c2 = 3Δ − h(2 f0 + f1)`,
+    /// `c3 = −2Δ + h(f0 + f1)`, Δ = y1 − y0). `None` for the exponential integrator. Agrees
+    /// with [`Step::kinematics_at`] to rounding.
+    pub fn position_polynomial(&self) -> Option<[[f64; 2]; 5]> {
+        let d = self.y1 - self.y0;
+        let h = self.h();
+        let mut c = [[0.0; 2]; 5];
+        for (i, k) in [0usize, 1].into_iter().enumerate() {
+            let col: [f64; 5] = match self.dense {
+                Dense::Dopri { r3, r4, r5, .. } => [
+                    self.y0[k],
+                    d[k] + r3[k],
+                    r4[k] + r5[k] - r3[k],
+                    -(r4[k] + 2.0 * r5[k]),
+                    r5[k],
+                ],
+                Dense::Hermite { f0, f1, .. } => [
+                    self.y0[k],
+                    h * f0[k],
+                    3.0 * d[k] - h * (2.0 * f0[k] + f1[k]),
+                    -2.0 * d[k] + h * (f0[k] + f1[k]),
+                    0.0,
+                ],
+                Dense::Exponential { .. } => return None,
+            };
+            for (ck, v) in c.iter_mut().zip(col) {
+                ck[i] = v;
+            }
+        }
+        Some(c)
+    }
+}
+
 /// Cubic Hermite basis (h00, h10, h01, h11) at θ.
 #[inline]
 fn hermite_basis(th: f64) -> (f64, f64, f64, f64) {
@@ -246,5 +283,50 @@ fn spin(w0: f64, w1: f64, g0: f64, g1: f64, lam: f64, h: f64, th: f64) -> f64 {
         let e1 = (-z).exp();
         let frac = (-z * th).exp_m1() / (-z).exp_m1();
         (-z * th).exp() * w0 + (w1 - e1 * w0) * frac
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn horner(c: &[[f64; 2]; 5], k: usize, t: f64) -> f64 {
+        c.iter().rev().fold(0.0, |s, ck| s * t + ck[k])
+    }
+
+    /// The power-basis coefficients reproduce the dense output's positions (Hairer's nested
+    /// form for Dormand–Prince, the Hermite basis for RK4/Euler) at every θ, to rounding.
+    #[test]
+    fn position_polynomial_matches_the_dense_output() {
+        let v = |a: f64| StateVec::new(0.3 + a, -0.2 * a, 4.0 - a, 2.0 * a, 10.0);
+        let (y0, y1) = (v(0.0), StateVec::new(0.31, -0.19, 3.5, 1.0, 9.0));
+        let steps = [
+            Step::dopri(
+                0.0,
+                2e-3,
+                y0,
+                y1,
+                v(0.7),
+                v(-0.4),
+                v(0.25),
+                1.0,
+                2.0,
+                3.0,
+                0.5,
+            ),
+            Step::hermite(0.0, 2e-3, y0, y1, v(1.5), v(-2.0), 3.0),
+        ];
+        for s in &steps {
+            let c = s.position_polynomial().expect("polynomial dense output");
+            for i in 0..=16 {
+                let t = i as f64 / 16.0;
+                let y = s.kinematics_at(t);
+                for (k, yk) in y.iter().take(2).enumerate() {
+                    assert!((horner(&c, k, t) - yk).abs() < 1e-15, "θ = {t}, k = {k}");
+                }
+            }
+        }
+        let e = Step::exponential(0.0, 1e-3, y0, y1, v(0.1), v(0.2), 5.0, 3.0);
+        assert_eq!(e.position_polynomial(), None);
     }
 }

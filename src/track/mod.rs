@@ -26,7 +26,7 @@ use crate::integrate::{Integrator, Rhs, Stats, Step};
 use crate::physics::{DynamicsVisitor, rest, with_dynamics};
 use crate::state::{ParticleState, Point2, StateVec, Vec2};
 use crate::walls::path::chord_deviation_bound;
-use crate::walls::{Contact, ContactRadius, PathSegment};
+use crate::walls::{Contact, ContactRadius, PathPolynomial, PathSegment};
 use crate::world::World;
 
 mod fate;
@@ -186,6 +186,13 @@ impl PathSegment for StepPath<'_> {
     fn position_velocity(&self, theta: f64) -> (Point2, Vec2) {
         let y = self.0.kinematics_at(theta);
         (Point2::new(y[0], y[1]), Vec2::new(y[2], y[3]))
+    }
+    #[inline]
+    fn polynomial(&self) -> Option<PathPolynomial> {
+        let c = self.0.position_polynomial()?;
+        Some(PathPolynomial {
+            c: c.map(|[x, y]| Vec2::new(x, y)),
+        })
     }
 }
 

@@ -26,6 +26,15 @@
 //!    there), until |g_f| ≤ τ/8. Working on the hit feature alone keeps a wall the disc is
 //!    sliding along (g ≈ 0 throughout) out of the root search.
 //!
+//! **Polynomial paths** ([`PathSegment::polynomial`], degree ≤ 4: the tracker's dense outputs)
+//! replace stages 2–3 with a direct search (module `direct`): for every straight face and
+//! circle near the path's Bernstein hull, the first θ at which x(θ) enters the feature
+//! inflated by r₋ is the first common point of a few polynomial inequalities in θ (degree ≤ 8),
+//! found by Bernstein subdivision, sign-change isolation and an Illinois polish
+//! ([`super::roots`]); the earliest over features is θ_c, and stage 4 runs on the true curve
+//! from a bracket start stepped back from θ_c to where g_f ≥ 0. A start within r₋ of a feature,
+//! a detection radius r₋ < 4τ (point contact) and non-polynomial paths take stages 2–3.
+//!
 //! # Guarantee
 //!
 //! With the deviation bound valid (always for paths that are polynomials of degree ≤ 4 in θ;
@@ -43,7 +52,8 @@
 
 use super::bodies::Feature;
 use super::broad::Candidates;
-use super::path::{PathSegment, chord_deviation_bound};
+use super::direct::{self, Entry};
+use super::path::{PathPolynomial, PathSegment, chord_deviation_bound};
 use super::sweep::Sweep;
 use super::{Contact, Walls};
 use crate::state::{Point2, Vec2};
@@ -275,6 +285,27 @@ impl Walls {
     /// point to the centre. `tol` is raised to 64 ulp of the coordinates if smaller. Returns
     /// `None` for a non-finite path, radius or duration, or a negative radius.
     pub fn first_contact(&self, path: &impl PathSegment, radius: f64, tol: f64) -> Option<Contact> {
+        self.first_contact_with(path, radius, tol, true)
+    }
+
+    /// [`first_contact`](Self::first_contact) by the general branch and bound over sub-chords
+    /// alone, also for polynomial paths (the reference the direct search is tested against).
+    pub fn first_contact_by_chords(
+        &self,
+        path: &impl PathSegment,
+        radius: f64,
+        tol: f64,
+    ) -> Option<Contact> {
+        self.first_contact_with(path, radius, tol, false)
+    }
+
+    fn first_contact_with(
+        &self,
+        path: &impl PathSegment,
+        radius: f64,
+        tol: f64,
+        direct: bool,
+    ) -> Option<Contact> {
         if self.is_empty() {
             return None;
         }
@@ -283,7 +314,80 @@ impl Walls {
         if let Some(c) = scope.exclude_start(&q) {
             return Some(c);
         }
+        if direct
+            && q.r_in >= 4.0 * q.tol
+            && let Some(x) = path.polynomial().filter(|x| x.is_finite())
+            && let Some(answer) = self.direct(path, &x, &q, &scope)
+        {
+            return answer;
+        }
         self.branch_and_bound(path, &q, &scope)
+    }
+
+    /// Stages 2–3 for a polynomial path (module [`super::direct`]): the first entry into any
+    /// feature inflated by r₋, then the root on the true curve as in the general search.
+    /// `None` hands the query to the general search (a start within r₋ of a feature).
+    fn direct(
+        &self,
+        path: &impl PathSegment,
+        x: &PathPolynomial,
+        q: &Query,
+        scope: &Scope<'_>,
+    ) -> Option<Option<Contact>> {
+        let bx = direct::padded_hull(x, q.radius + q.tol);
+        let deg = x.degree();
+        let mut entry = Entry::Never;
+        scope.for_each(&bx, |i| {
+            if entry == Entry::AtStart {
+                return;
+            }
+            let Some((theta, k)) = direct::body_entry(&self.bodies[i], x, deg, q.r_in, q.tol, &bx)
+            else {
+                return;
+            };
+            if theta <= 0.0 {
+                entry = Entry::AtStart;
+            } else if !matches!(entry, Entry::At { theta: t, .. } if t <= theta) {
+                entry = Entry::At { theta, body: i, k };
+            }
+        });
+        let (theta_c, body, k) = match entry {
+            Entry::Never => return Some(None),
+            Entry::AtStart => return None,
+            Entry::At { theta, body, k } => (theta, body, k),
+        };
+        // A bracket start before θ_c with g ≥ 0 (g = distance − r to the feature), stepping
+        // back by growing multiples of 2τ of path length.
+        let feature = self.bodies[body].feature(k);
+        let g = |t: f64| feature.project(&path.position(t)).distance - q.radius;
+        let speed = (path.velocity(theta_c) * q.dur).norm();
+        let mut back = if speed > 0.0 {
+            2.0 * q.tol / speed
+        } else {
+            theta_c
+        };
+        let mut a = (theta_c - back).max(0.0);
+        for _ in 0..40 {
+            if a <= 0.0 || g(a) >= 0.0 {
+                break;
+            }
+            back *= 4.0;
+            a = (theta_c - back).max(0.0);
+        }
+        let (pa, va) = path.position_velocity(a);
+        let (pb, vb) = path.position_velocity(theta_c);
+        let node = Node {
+            a,
+            b: theta_c,
+            pa,
+            pb,
+            da: va * q.dur,
+            db: vb * q.dur,
+            depth: 0,
+        };
+        let c = self.refine(path, &node, theta_c, body, k, q.radius, q.tol);
+        let ok = finite(&c.centre) && c.normal.iter().all(|v| v.is_finite());
+        Some(ok.then_some(c))
     }
 
     /// Stage 1: the bodies near the whole step; `None` when there are none (or the deviation

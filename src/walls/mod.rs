@@ -9,21 +9,25 @@
 //! | [`sweep`] | closed-form first-entry times of a point moving on a straight chord into a disc or a capsule (segment ⊕ disc) |
 //! | [`broad`] | the broad phase: a parry [`Bvh`](parry2d_f64::partitioning::Bvh) over the bodies' AABBs and a fixed-size candidate list |
 //! | [`path`] | [`PathSegment`] and the deviation bound of a curve from its chord |
-//! | [`contact`] | [`Walls::first_contact`]: branch-and-bound over sub-chords, then a bracketed root on the true curve |
+//! | [`contact`] | [`Walls::first_contact`]: branch-and-bound over sub-chords (or, for polynomial paths, the direct search of `direct`), then a bracketed root on the true curve |
+//! | `direct` | first entry of a polynomial path into a face's capsule or a circle as the first common point of polynomial inequalities |
+//! | [`roots`] | Bernstein-form subdivision: the first point where a few polynomials are all ≤ 0 |
 //! | [`proximity`] | [`Walls::nearest`]: the nearest surface and its signed distance |
 
 pub mod bodies;
 pub mod broad;
 pub mod contact;
+mod direct;
 pub mod path;
 pub mod proximity;
+pub mod roots;
 pub mod sweep;
 
 use crate::state::{Point2, Vec2};
 use parry2d_f64::bounding_volume::Aabb;
 
 pub use bodies::WallsError;
-pub use path::{ConstantAccelerationPath, LinearPath, PathSegment};
+pub use path::{ConstantAccelerationPath, LinearPath, PathPolynomial, PathSegment};
 
 /// A body's shape in its own frame (m). The body frame is placed by [`BodyDef::position`]
 /// and [`BodyDef::rotation`].

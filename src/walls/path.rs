@@ -22,6 +22,44 @@ pub trait PathSegment {
     fn position_velocity(&self, theta: f64) -> (Point2, Vec2) {
         (self.position(theta), self.velocity(theta))
     }
+    /// The path as a polynomial of degree ≤ 4 in θ, if it is one (the default: `None`, and the
+    /// contact query takes its general branch and bound over sub-chords). With it, contact
+    /// search finds the first root of the distance polynomial directly
+    /// ([`super::roots`]). It must agree with [`position`](Self::position) to rounding.
+    #[inline]
+    fn polynomial(&self) -> Option<PathPolynomial> {
+        None
+    }
+}
+
+/// A path x(θ) = Σₖ c[k] θᵏ, θ ∈ [0, 1], of degree ≤ 4 (power basis, m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPolynomial {
+    pub c: [Vec2; 5],
+}
+
+impl PathPolynomial {
+    /// Position at θ (Horner).
+    #[inline]
+    pub fn position(&self, theta: f64) -> Point2 {
+        let c = &self.c;
+        Point2::from(c[0] + (c[1] + (c[2] + (c[3] + c[4] * theta) * theta) * theta) * theta)
+    }
+
+    /// Highest k with a nonzero c[k] (0 for a point).
+    #[inline]
+    pub fn degree(&self) -> usize {
+        (1..5)
+            .rev()
+            .find(|&k| self.c[k] != Vec2::zeros())
+            .unwrap_or(0)
+    }
+
+    /// Whether every coefficient is finite.
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        self.c.iter().all(|v| v.x.is_finite() && v.y.is_finite())
+    }
 }
 
 /// Straight motion at constant velocity: x(θ) = x₀ + θ·T·v.
@@ -44,6 +82,12 @@ impl PathSegment for LinearPath {
     }
     fn duration(&self) -> f64 {
         self.duration
+    }
+    fn polynomial(&self) -> Option<PathPolynomial> {
+        let z = Vec2::zeros();
+        Some(PathPolynomial {
+            c: [self.start.coords, self.velocity * self.duration, z, z, z],
+        })
     }
 }
 
@@ -70,6 +114,18 @@ impl PathSegment for ConstantAccelerationPath {
     }
     fn duration(&self) -> f64 {
         self.duration
+    }
+    fn polynomial(&self) -> Option<PathPolynomial> {
+        let (t, z) = (self.duration, Vec2::zeros());
+        Some(PathPolynomial {
+            c: [
+                self.start.coords,
+                self.velocity * t,
+                self.acceleration * (0.5 * t * t),
+                z,
+                z,
+            ],
+        })
     }
 }
 
