@@ -327,6 +327,7 @@ impl Collector {
         let n = ((speed * duration / h_cell).ceil() as usize).clamp(1, 100_000);
         let walk = ChordWalk {
             grid,
+            cells: Cells::of(&grid),
             step,
             theta_end: seg.theta_end,
             n,
@@ -357,12 +358,7 @@ impl Collector {
                 None => true, // non-finite: the chords themselves drop it
             };
         if linear {
-            let mut p = *a;
-            for k in k0 + 1..=k1 {
-                let q = if k == k1 { *b } else { walk.point(k) };
-                self.deposit_chord(&walk.grid, &p, &q, walk.dt, walk.population);
-                p = q;
-            }
+            self.deposit_run(walk, k0, k1, a, b);
             return;
         }
         let km = k0 + (k1 - k0) / 2;
@@ -371,50 +367,105 @@ impl Collector {
         self.deposit_range(walk, km, k1, &m, b);
     }
 
-    /// Share `dt` of the chord from `a` to `b` (each `[x, y, v_x, v_y]`) among the cells it
-    /// crosses, in proportion to the length inside each (velocity interpolated linearly).
-    fn deposit_chord(
+    /// Deposit sub-chords `k0..k1` of `walk` one by one (`a`, `b`: the path at their ends).
+    /// The points and their cell coordinates are worked out a block at a time before the
+    /// cells are walked: the same arithmetic as chord by chord, but the divisions of a block
+    /// no longer wait on one another nor on the walk's branches.
+    fn deposit_run(
         &mut self,
-        grid: &GridSpec,
+        walk: &ChordWalk<'_>,
+        k0: usize,
+        k1: usize,
         a: &[f64; 4],
         b: &[f64; 4],
+    ) {
+        const BLOCK: usize = 32;
+        let cells = &walk.cells;
+        let mut pts = [[0.0f64; 4]; BLOCK + 1];
+        let mut start = [(0.0f64, 0.0f64); BLOCK];
+        let mut delta = [(0.0f64, 0.0f64); BLOCK];
+        pts[0] = *a;
+        let mut k = k0;
+        while k < k1 {
+            let m = (k1 - k).min(BLOCK);
+            for (j, p) in pts.iter_mut().enumerate().take(m + 1).skip(1) {
+                *p = if k + j == k1 { *b } else { walk.point(k + j) };
+            }
+            for j in 0..m {
+                start[j] = cells.scaled(&pts[j]);
+                delta[j] = cells.scaled_delta(&pts[j], &pts[j + 1]);
+            }
+            for j in 0..m {
+                let (p, q) = (&pts[j], &pts[j + 1]);
+                self.walk_chord(cells, p, q, start[j], delta[j], walk.dt, walk.population);
+            }
+            pts[0] = pts[m];
+            k += m;
+        }
+    }
+
+    /// Share `dt` of the chord from `a` to `b` (each `[x, y, v_x, v_y]`) among the cells it
+    /// crosses, in proportion to the length inside each (velocity interpolated linearly).
+    #[cfg(test)]
+    fn deposit_chord(&mut self, grid: &Cells, a: &[f64; 4], b: &[f64; 4], dt: f64, population: u8) {
+        let start = grid.scaled(a);
+        let delta = grid.scaled_delta(a, b);
+        self.walk_chord(grid, a, b, start, delta, dt, population);
+    }
+
+    /// [`Collector::deposit_chord`] with the chord's start and extent already in cell units
+    /// (`start` = [`Cells::scaled`] of `a`, `delta` = [`Cells::scaled_delta`] from `a` to `b`).
+    #[allow(clippy::too_many_arguments)]
+    fn walk_chord(
+        &mut self,
+        grid: &Cells,
+        a: &[f64; 4],
+        b: &[f64; 4],
+        (ax, ay): (f64, f64),
+        (ddx, ddy): (f64, f64),
         dt: f64,
         population: u8,
     ) {
-        let (dx, dy) = grid.spacing();
-        let (ax, ay) = ((a[0] - grid.min.x) / dx, (a[1] - grid.min.y) / dy);
-        let (ddx, ddy) = ((b[0] - a[0]) / dx, (b[1] - a[1]) / dy);
         if !(ax.is_finite() && ay.is_finite() && ddx.is_finite() && ddy.is_finite()) {
             return;
         }
-        let (mut ix, mut iy) = (ax.floor() as i64, ay.floor() as i64);
-        // Parameter of the next vertical / horizontal cell face, and the parameter per cell.
-        let face = |start: f64, d: f64, i: i64| -> (f64, f64) {
+        let (mut ix, mut iy) = (floor_i64(ax), floor_i64(ay));
+        // Parameter of the next vertical / horizontal cell face; the parameter per cell is
+        // only needed once the chord crosses a face (most sub-chords cross none).
+        let face = |start: f64, d: f64, i: i64| -> f64 {
             if d > 0.0 {
-                (((i + 1) as f64 - start) / d, 1.0 / d)
+                ((i + 1) as f64 - start) / d
             } else if d < 0.0 {
-                ((i as f64 - start) / d, -1.0 / d)
+                (i as f64 - start) / d
             } else {
-                (f64::INFINITY, f64::INFINITY)
+                f64::INFINITY
             }
         };
-        let (mut next_x, step_x) = face(ax, ddx, ix);
-        let (mut next_y, step_y) = face(ay, ddy, iy);
-        let mut s0 = 0.0;
+        let per_cell = |d: f64| -> f64 {
+            if d > 0.0 {
+                1.0 / d
+            } else if d < 0.0 {
+                -1.0 / d
+            } else {
+                f64::INFINITY
+            }
+        };
+        let mut next_x = face(ax, ddx, ix);
+        let mut next_y = face(ay, ddy, iy);
+        let (nx, ny) = (grid.nx as i64, grid.ny as i64);
+        let inside = |ix: i64, iy: i64| ix >= 0 && iy >= 0 && ix < nx && iy < ny;
+        let s1 = next_x.min(next_y).min(1.0);
+        if s1 > 0.0 && inside(ix, iy) {
+            self.deposit_piece(grid, a, b, dt, population, (0.0, s1), (ix, iy));
+        }
+        if s1 >= 1.0 {
+            return;
+        }
+        let (step_x, step_y) = (per_cell(ddx), per_cell(ddy));
+        let mut s0 = s1;
         // A chord of at most half a cell crosses at most three cells; the bound guards
         // against pathological input.
-        for _ in 0..16 {
-            let s1 = next_x.min(next_y).min(1.0);
-            if s1 > s0 && ix >= 0 && iy >= 0 && (ix as usize) < grid.nx && (iy as usize) < grid.ny {
-                let w = dt * (s1 - s0);
-                let sm = 0.5 * (s0 + s1);
-                let (vx, vy) = (a[2] + (b[2] - a[2]) * sm, a[3] + (b[3] - a[3]) * sm);
-                let cell = (iy as usize * grid.nx + ix as usize) as u32;
-                self.push_residence(cell, population, w, vx, vy);
-            }
-            if s1 >= 1.0 {
-                break;
-            }
+        for _ in 1..16 {
             if next_x <= next_y {
                 ix += if ddx > 0.0 { 1 } else { -1 };
                 next_x += step_x;
@@ -422,8 +473,82 @@ impl Collector {
                 iy += if ddy > 0.0 { 1 } else { -1 };
                 next_y += step_y;
             }
+            let s1 = next_x.min(next_y).min(1.0);
+            if s1 > s0 && inside(ix, iy) {
+                self.deposit_piece(grid, a, b, dt, population, (s0, s1), (ix, iy));
+            }
+            if s1 >= 1.0 {
+                break;
+            }
             s0 = s1;
         }
+    }
+
+    /// The part `s ∈ [s0, s1]` of the chord from `a` to `b` (time `dt` in all) in cell
+    /// `(ix, iy)` of `grid`: its share of the time, with the velocity at its middle.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn deposit_piece(
+        &mut self,
+        grid: &Cells,
+        a: &[f64; 4],
+        b: &[f64; 4],
+        dt: f64,
+        population: u8,
+        (s0, s1): (f64, f64),
+        (ix, iy): (i64, i64),
+    ) {
+        let w = dt * (s1 - s0);
+        let sm = 0.5 * (s0 + s1);
+        let (vx, vy) = (a[2] + (b[2] - a[2]) * sm, a[3] + (b[3] - a[3]) * sm);
+        let cell = (iy as usize * grid.nx + ix as usize) as u32;
+        self.push_residence(cell, population, w, vx, vy);
+    }
+}
+
+/// A grid's cells as the chord walk needs them: [`GridSpec`] with its spacing worked out once.
+struct Cells {
+    nx: usize,
+    ny: usize,
+    min: Point2,
+    dx: f64,
+    dy: f64,
+}
+
+impl Cells {
+    /// Position of `p` (`[x, y, ..]`) in cell units from the grid's corner.
+    #[inline]
+    fn scaled(&self, p: &[f64; 4]) -> (f64, f64) {
+        ((p[0] - self.min.x) / self.dx, (p[1] - self.min.y) / self.dy)
+    }
+
+    /// The step from `a` to `b` in cell units.
+    #[inline]
+    fn scaled_delta(&self, a: &[f64; 4], b: &[f64; 4]) -> (f64, f64) {
+        ((b[0] - a[0]) / self.dx, (b[1] - a[1]) / self.dy)
+    }
+
+    fn of(grid: &GridSpec) -> Self {
+        let (dx, dy) = grid.spacing();
+        Self {
+            nx: grid.nx,
+            ny: grid.ny,
+            min: grid.min,
+            dx,
+            dy,
+        }
+    }
+}
+
+/// ⌊x⌋ of a finite `x` as an integer, saturated at ±2⁶³ (equal to `x.floor() as i64`, without
+/// the call to libm's `floor` where the target lacks a rounding instruction).
+#[inline]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
     }
 }
 
@@ -457,6 +582,7 @@ fn compact_residence(residence: &mut Vec<Residence>) {
 /// The `n` sub-chords of one segment, θ_k = θ_end·k/n of its step.
 struct ChordWalk<'a> {
     grid: GridSpec,
+    cells: Cells,
     step: &'a crate::integrate::Step,
     theta_end: f64,
     n: usize,
@@ -649,7 +775,7 @@ mod tests {
         });
         // From (0.5, 0.5) to (2.5, 1.5): crosses x = 1 at s = 1/4, y = 1 at s = 1/2, x = 2 at 3/4.
         c.deposit_chord(
-            &grid(),
+            &Cells::of(&grid()),
             &[0.5, 0.5, 2.0, 1.0],
             &[2.5, 1.5, 2.0, 1.0],
             8.0,
@@ -673,7 +799,7 @@ mod tests {
         });
         // From x = -1 to x = 1 along y = 0.5: half the chord is outside.
         c.deposit_chord(
-            &grid(),
+            &Cells::of(&grid()),
             &[-1.0, 0.5, 1.0, 0.0],
             &[1.0, 0.5, 1.0, 0.0],
             2.0,
