@@ -906,3 +906,64 @@ fn many_candidates_in_one_step_still_give_the_earliest() {
     assert_eq!(c.body, 99);
     assert!(close(c.centre.x, 99.0 * 0.05 + 0.01 + r, 1e-9));
 }
+
+/// `solid_body_at`: inside a circle (r < R), a rotated rectangle and a concave polygon's notch
+/// (outside) by geometry; a point on an outline is outside; an open polyline holds nothing;
+/// the first body holding the point is named.
+#[test]
+fn solid_body_at_follows_the_shapes() {
+    let walls = Walls::new(&[
+        body(Shape::Circle { radius: 1.0 }, 0.0, 0.0, 0.0),
+        // 4 × 2 rectangle at (10, 0) turned by 90°: |x − 10| < 1, |y| < 2.
+        body(
+            Shape::Rectangle {
+                width: 4.0,
+                height: 2.0,
+            },
+            10.0,
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+        ),
+        // A U shape opening upwards over x ∈ [20, 23], y ∈ [0, 3], notch x ∈ (21, 22), y > 1.
+        body(
+            Shape::Polygon {
+                vertices: vec![
+                    p(0.0, 0.0),
+                    p(3.0, 0.0),
+                    p(3.0, 3.0),
+                    p(2.0, 3.0),
+                    p(2.0, 1.0),
+                    p(1.0, 1.0),
+                    p(1.0, 3.0),
+                    p(0.0, 3.0),
+                ],
+            },
+            20.0,
+            0.0,
+            0.0,
+        ),
+        body(
+            Shape::Polyline {
+                vertices: vec![p(-5.0, -5.0), p(5.0, 5.0)],
+            },
+            0.0,
+            0.0,
+            0.0,
+        ),
+        // A second circle overlapping the first: the first one is named.
+        body(Shape::Circle { radius: 1.0 }, 0.5, 0.0, 0.0),
+    ])
+    .unwrap();
+    assert_eq!(walls.solid_body_at(&p(0.6, 0.7)), Some(0)); // r = 0.92 < 1
+    assert_eq!(walls.solid_body_at(&p(0.72, 0.72)), Some(4)); // r = 1.02: only the second
+    assert_eq!(walls.solid_body_at(&p(1.0, 0.0)), Some(4)); // on circle 0, inside circle 4
+    assert_eq!(walls.solid_body_at(&p(-1.0, 0.0)), None); // on the outline: outside
+    assert_eq!(walls.solid_body_at(&p(10.9, 1.9)), Some(1));
+    assert_eq!(walls.solid_body_at(&p(11.1, 0.0)), None); // outside the turned rectangle
+    assert_eq!(walls.solid_body_at(&p(11.9, 0.5)), None);
+    assert_eq!(walls.solid_body_at(&p(20.5, 2.5)), Some(2)); // left arm
+    assert_eq!(walls.solid_body_at(&p(21.5, 2.0)), None); // in the notch
+    assert_eq!(walls.solid_body_at(&p(21.5, 0.5)), Some(2)); // below the notch
+    assert_eq!(walls.solid_body_at(&p(-3.0, -3.0)), None); // on the polyline
+    assert_eq!(walls.solid_body_at(&p(-3.0, -2.9)), None); // beside it
+}
