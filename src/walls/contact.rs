@@ -65,6 +65,10 @@ const MAX_DEPTH: u32 = 48;
 const STACK: usize = MAX_DEPTH as usize + 4;
 /// Most solid polygons that may contain the start point and be excluded (particle leaving).
 const MAX_EXCLUDED: usize = 8;
+/// The direct search polishes the root to |g| ≤ τ/1024: its bracket comes from stepping back
+/// from θ_c, not from a chord a quarter of τ from the curve, and a tight root keeps the contact
+/// point from wandering within the tolerance band between runs at different rtol.
+const POLISH_DIRECT: f64 = 1.0 / 1024.0;
 /// Illinois iterations before giving up on |g| ≤ τ/8 (the bracket end with g < 0 is returned).
 const MAX_ROOT_ITERATIONS: usize = 100;
 
@@ -385,7 +389,15 @@ impl Walls {
             db: vb * q.dur,
             depth: 0,
         };
-        let c = self.refine(path, &node, theta_c, body, k, q.radius, q.tol);
+        let c = self.refine(
+            path,
+            &node,
+            theta_c,
+            body,
+            k,
+            (q.radius, q.tol),
+            POLISH_DIRECT * q.tol,
+        );
         let ok = finite(&c.centre) && c.normal.iter().all(|v| v.is_finite());
         Some(ok.then_some(c))
     }
@@ -470,7 +482,7 @@ impl Walls {
                 return Visit::Drop;
             };
             let theta_c = n.a + s * h;
-            let c = self.refine(path, n, theta_c, body, k, q.radius, q.tol);
+            let c = self.refine(path, n, theta_c, body, k, (q.radius, q.tol), 0.125 * q.tol);
             let ok = finite(&c.centre) && c.normal.iter().all(|v| v.is_finite());
             return Visit::Done(ok.then_some(c));
         }
@@ -519,7 +531,7 @@ impl Walls {
     }
 
     /// Step 4: the root of g on the true curve in [θ_lo, θ_c], g the gap to the feature `k`
-    /// of `body` that the chord hit (see the module docs).
+    /// of `body` that the chord hit (see the module docs), until |g| ≤ `stop` (m).
     #[allow(clippy::too_many_arguments)]
     fn refine(
         &self,
@@ -528,8 +540,8 @@ impl Walls {
         theta_c: f64,
         body: usize,
         k: u32,
-        radius: f64,
-        tol: f64,
+        (radius, tol): (f64, f64),
+        stop: f64,
     ) -> Contact {
         let feature = self.bodies[body].feature(k);
         let eval = |theta: f64| {
@@ -592,7 +604,7 @@ impl Walls {
             if !g.is_finite() {
                 break;
             }
-            if g.abs() <= 0.125 * tol {
+            if g.abs() <= stop {
                 best = (t, x);
                 break;
             }
