@@ -222,7 +222,11 @@ fn compare_on_channel_walls_gives_each_scene_its_walls_file() {
         ..Default::default()
     };
     let c = ricochet::compare::compare(&a, &b, &opts).unwrap();
-    assert!((c.reference.length - 0.005).abs() < 1e-15, "{:?}", c.reference);
+    assert!(
+        (c.reference.length - 0.005).abs() < 1e-15,
+        "{:?}",
+        c.reference
+    );
     assert_eq!((c.reference.axis_y, c.reference.leading_edge_x), (0.0, 0.0));
     let rows = ricochet::compare::table::rows(&c);
     for (case, text, file) in [
