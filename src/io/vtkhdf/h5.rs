@@ -8,6 +8,7 @@ use hdf5::{Dataset, File, Group, H5Type};
 use ndarray::{ArrayView2, s};
 
 use super::batch::ArrayData;
+use super::chunks::Plain;
 use super::schema::{ArraySpec, CHUNK_ROWS, DEFLATE_LEVEL, ScalarType, VtkType};
 use crate::io::atomic::StagedFile;
 use crate::io::error::{Hdf5Context, invalid, io_err};
@@ -126,8 +127,9 @@ pub(crate) fn create_resizable_as(
     }
 }
 
-/// Grow `ds` from `old` to `old + n` rows and write `values` (n × components, flat) there.
-pub(crate) fn append_rows<T: H5Type>(
+/// Grow `ds` from `old` to `old + n` rows and write `values` (n × components, flat) there
+/// (a shuffle + deflate dataset chunk by chunk, [`super::chunks::append_rows`]).
+pub(crate) fn append_rows<T: Plain>(
     ds: &Dataset,
     old: usize,
     values: &[T],
@@ -137,6 +139,9 @@ pub(crate) fn append_rows<T: H5Type>(
     let n = values.len() / components;
     if n == 0 {
         return Ok(());
+    }
+    if super::chunks::filtered(ds) {
+        return super::chunks::append_rows(ds, old, values, components, path);
     }
     let what = || format!("append {n} rows to {}", ds.name());
     if components == 1 {

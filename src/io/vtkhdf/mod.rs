@@ -13,6 +13,7 @@
 //! |---|---|
 //! | [`schema`] | what a file holds: type codes, declared arrays ([`GridLayout`]), image geometry ([`ImageGrid`]), chunking and compression |
 //! | [`batch`] | cells and typed columns on their way to the writer ([`CellBatch`], [`ArrayData`]) |
+//! | `chunks` | the chunks of the growing datasets, shuffled and deflated here (zlib-rs) and written whole |
 //! | `h5` | the HDF5 building blocks (root group, string attributes, growing datasets) |
 //! | [`writer`] | [`UnstructuredGridWriter`] (streaming) and [`write_image_data`] |
 //! | [`reader`] | [`read_unstructured_grid`] and [`read_image_data`] |
@@ -56,6 +57,7 @@
 //! Every error is an [`IoError`] naming the file.
 
 pub mod batch;
+mod chunks;
 mod h5;
 pub mod reader;
 pub mod schema;
