@@ -17,12 +17,15 @@
 //! | `h5` | the HDF5 building blocks (root group, string attributes, growing datasets) |
 //! | [`writer`] | [`UnstructuredGridWriter`] (streaming) and [`write_image_data`] |
 //! | [`reader`] | [`read_unstructured_grid`] and [`read_image_data`] |
+//! | [`surface`] | a flat grid of cells with cell data, as an `UnstructuredGrid` of quads ([`write_cell_surface`], [`read_cell_surface`]): the concentration files |
 //!
 //! # Writers
 //! - [`UnstructuredGridWriter`]: streaming, one partition; cells (poly-lines, vertices) are
 //!   appended in batches ([`CellBatch`]); every dataset is resizable and chunked with shuffle +
 //!   deflate, so memory stays bounded for any number of cells (the writer keeps only counters).
 //! - [`write_image_data`]: a VTKHDF 1.0 `ImageData` file in one call.
+//! - [`write_cell_surface`]: a flat grid of cells with cell data, as a VTKHDF 1.0
+//!   `UnstructuredGrid` of VTK_QUAD cells sharing their corners, in one call.
 //!
 //! # Crash safety (temp file + rename)
 //! A writer works on `<final>.tmp` beside the final path, e.g. `out.hdf.tmp`, and the final name
@@ -61,14 +64,18 @@ mod chunks;
 mod h5;
 pub mod reader;
 pub mod schema;
+pub mod surface;
 pub mod writer;
 
 pub use crate::io::{IoError, Provenance};
 pub use batch::{ArrayData, CellBatch};
 pub use reader::{GridContents, ImageContents, ReadArray, read_image_data, read_unstructured_grid};
 pub use schema::{
-    ArraySpec, CellType, GridLayout, ImageGrid, ScalarType, VTK_LINE, VTK_POLY_LINE, VTK_VERTEX,
-    VtkType,
+    ArraySpec, CellType, GridLayout, ImageGrid, ScalarType, VTK_LINE, VTK_POLY_LINE, VTK_QUAD,
+    VTK_VERTEX, VtkType,
+};
+pub use surface::{
+    CellSurface, SurfaceArray, SurfaceContents, read_cell_surface, write_cell_surface,
 };
 pub use writer::{
     DEFAULT_BUFFER_POINTS, UnstructuredGridWriter, write_image_data, write_unstructured_grid,
