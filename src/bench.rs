@@ -82,6 +82,27 @@ pub fn run_world(world: &World, threads: usize, name: &str) -> Result<Figure, Ru
     })
 }
 
+/// A whole run of `scene` with `threads` threads and all of its output files (written into
+/// `out_dir`, which is created): the time from the world's build to the last file closed.
+pub fn run_scene_with_outputs(
+    scene: &Scene,
+    threads: usize,
+    out_dir: &std::path::Path,
+) -> Result<Figure, RunError> {
+    let started = Instant::now();
+    let never = Arc::new(AtomicBool::new(false));
+    let s = run::run_scene(scene, out_dir, threads, &mut (), never, None)?;
+    Ok(Figure {
+        scene: scene.name.clone(),
+        threads,
+        wall_s: started.elapsed().as_secs_f64(),
+        impacts: s.impacts.total,
+        steps: s.steps,
+        particles: s.particles.injected,
+        per_rank: s.timing.per_rank,
+    })
+}
+
 /// One impact of the S4 draw.
 #[derive(Clone, Copy, Debug)]
 pub struct S4Impact {

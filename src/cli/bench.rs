@@ -5,7 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use ricochet::bench::{Figure, run_world, s4_draw, s4_throughput, scale_particles};
+use ricochet::bench::{
+    Figure, run_scene_with_outputs, run_world, s4_draw, s4_throughput, scale_particles,
+};
 use ricochet::scene::{self, Scene};
 use ricochet::world::World;
 
@@ -134,7 +136,31 @@ fn print_figure(f: &Figure, base: Option<&Figure>) {
     }
 }
 
-fn bench_scene(label: &str, path: &Path, particles: Option<u64>, threads: &[usize]) -> CliResult {
+/// The cost of the output files: the run of `scene` again with all of them, written into a
+/// temporary directory (removed afterwards), beside `without` (the run without files).
+fn bench_outputs(scene: &Scene, without: &Figure) -> CliResult {
+    let dir = std::env::temp_dir().join(format!("ricochet-bench-{}", std::process::id()));
+    let with = run_scene_with_outputs(scene, without.threads, &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    let with = with?;
+    if ricochet::run::is_root() {
+        println!(
+            "  {} threads with the scene's output files: {:.3} s, ×{:.2} the run without them",
+            with.threads,
+            with.wall_s,
+            with.wall_s / without.wall_s.max(1e-12)
+        );
+    }
+    Ok(())
+}
+
+fn bench_scene(
+    label: &str,
+    path: &Path,
+    particles: Option<u64>,
+    threads: &[usize],
+    outputs: bool,
+) -> CliResult {
     let mut scene = scene::load(path)?;
     if let Some(n) = particles {
         scale_particles(&mut scene, n);
@@ -152,6 +178,9 @@ fn bench_scene(label: &str, path: &Path, particles: Option<u64>, threads: &[usiz
     for &t in threads {
         let f = run_world(&world, t, label)?;
         print_figure(&f, first.as_ref());
+        if outputs {
+            bench_outputs(&scene, &f)?;
+        }
         first.get_or_insert(f);
     }
     Ok(())
@@ -181,6 +210,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             &args.configs.join("channel.toml"),
             args.particles,
             &threads,
+            false,
         )?;
     }
     if which("S2") {
@@ -189,6 +219,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             &args.configs.join("cylinder.toml"),
             args.particles,
             &threads,
+            true,
         )?;
     }
     // S4 has no particles to share: rank 0 alone measures it.
