@@ -9,7 +9,7 @@
 pub mod cluster;
 mod engine;
 #[cfg(feature = "mpi")]
-mod wire;
+pub mod wire;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -83,7 +83,7 @@ pub fn is_root() -> bool {
 }
 
 /// The number of ranks of the MPI job this process is part of (`None`: a plain process).
-fn job_ranks() -> Option<usize> {
+pub fn job_ranks() -> Option<usize> {
     #[cfg(feature = "mpi")]
     if let Some((_, n)) = cluster::ranks() {
         return Some(n);
@@ -91,28 +91,52 @@ fn job_ranks() -> Option<usize> {
     None
 }
 
-/// Every particle of `world` through the engine, in chunks of `chunk`, results in particle
-/// order to `sink`: on this process, or over all ranks when this process is one of several MPI
-/// ranks (the sink then sees every rank's results on rank 0, nothing elsewhere). Returns the
-/// completion and, for an MPI job, what each rank did.
-fn map_world<S: Sink<ParticleResult>>(
+/// What the results of [`map_job`] must be: sendable from rank to rank ([`wire::Wire`]) in a
+/// build with the feature `mpi`; anything in a build without it.
+#[cfg(feature = "mpi")]
+pub trait Portable: wire::Wire {}
+#[cfg(feature = "mpi")]
+impl<T: wire::Wire> Portable for T {}
+/// What the results of [`map_job`] must be: anything in a build without the feature `mpi`.
+#[cfg(not(feature = "mpi"))]
+pub trait Portable {}
+#[cfg(not(feature = "mpi"))]
+impl<T> Portable for T {}
+
+/// How [`map_job`] ended: the engine's completion and, for an MPI job of several ranks, what
+/// each rank did (empty for a plain process).
+pub type Mapped = (Completion, Vec<crate::record::summary::RankTiming>);
+
+/// The particles of `particles` (tracked in `world`) through the engine in chunks of `chunk`,
+/// each observed by a fresh `observer(init)`, results in particle order to `sink`: on this
+/// process, or over all ranks when this process is one of several MPI ranks (the sink then sees
+/// every rank's results on rank 0, nothing elsewhere; every rank must make the same calls in
+/// the same order). The one distribution path of `run`, `bench` and `compare`.
+pub fn map_job<P, M, F, S>(
     world: &World,
+    particles: &P,
     chunk: usize,
     exec: Execution<'_>,
-    collect: CollectSpec,
+    observer: F,
     sink: &mut S,
-) -> Result<(Completion, Vec<crate::record::summary::RankTiming>), MapFailure<S::Error>> {
-    let observer = |_: &crate::inject::ParticleInit| Collector::new(collect);
+) -> Result<Mapped, MapFailure<S::Error>>
+where
+    P: Particles + ?Sized,
+    M: crate::track::Finish,
+    M::Output: Send + Portable,
+    F: Fn(&crate::inject::ParticleInit) -> M + Sync,
+    S: Sink<M::Output>,
+{
     #[cfg(feature = "mpi")]
     if cluster::ranks().is_some_and(|(_, n)| n > 1) {
-        return match cluster::map_distributed(world, world, chunk, exec, observer, sink) {
+        return match cluster::map_distributed(world, particles, chunk, exec, observer, sink) {
             Ok(d) => Ok((d.completion, d.ranks.iter().map(rank_timing).collect())),
             Err(cluster::MapError::Sink(e)) => Err(MapFailure::Sink(e)),
             Err(cluster::MapError::Cluster(e)) => Err(MapFailure::Run(e.into())),
         };
     }
-    let mut work = Sequential::new(world.injection.len(), chunk);
-    match map_particles(world, world, &mut work, exec, observer, sink) {
+    let mut work = Sequential::new(particles.len(), chunk);
+    match map_particles(world, particles, &mut work, exec, observer, sink) {
         Ok(c) => Ok((c, Vec::new())),
         Err(e) => Err(MapFailure::Sink(e)),
     }
@@ -123,10 +147,10 @@ fn rank_timing(w: &cluster::RankWork) -> crate::record::summary::RankTiming {
     crate::record::summary::RankTiming::new(w.rank, w.particles, w.impacts, w.busy_s)
 }
 
-/// Why [`map_world`] stopped early: the sink's error, or another rank's.
-enum MapFailure<E> {
+/// Why [`map_job`] stopped early: the sink's error, or another rank's failure.
+#[derive(Debug)]
+pub enum MapFailure<E> {
     Sink(E),
-    #[cfg_attr(not(feature = "mpi"), allow(dead_code))]
     Run(RunError),
 }
 
@@ -169,7 +193,9 @@ pub fn run(
             // A send fails only when the writer stopped; its error is reported below.
             tx.send(results).map_err(|_| ())
         };
-        let mapped = map_world(world, opts.chunk, exec, opts.collect, &mut sink);
+        let collect = opts.collect;
+        let observer = |_: &crate::inject::ParticleInit| Collector::new(collect);
+        let mapped = map_job(world, world, opts.chunk, exec, observer, &mut sink);
         // Another rank's failure: the files end as for an interrupt (complete = 0), then the
         // error is returned.
         let (completion, per_rank, failed) = match mapped {

@@ -384,3 +384,36 @@ fn sigint_stops_a_stuck_run_within_a_bound_and_exits_130() {
 fn sigterm_stops_a_stuck_run_within_a_bound_and_exits_143() {
     interrupted_run(libc::SIGTERM, 143);
 }
+
+// --------------------------------------------------------------------------- full disk --
+
+/// S2 with 3000 particles and every step of every trajectory recorded: megabytes of output,
+/// far more than the small disk below holds, so the disk fills while particles are tracked.
+fn s2_too_big_for_the_disk(dir: &Path) -> PathBuf {
+    let text = shipped_text("cylinder")
+        .replace("count = 2000", "count = 3000")
+        .replace("every_steps = 5", "every_steps = 1");
+    assert!(text.contains("count = 3000") && text.contains("every_steps = 1"));
+    let path = dir.join("s2.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_full_disk_stops_the_run_with_the_file_named_and_no_half_written_file() {
+    let Some(disk) = common::SmallDisk::mount(300) else {
+        return;
+    };
+    let work = tempfile::tempdir().unwrap();
+    let scene = s2_too_big_for_the_disk(work.path());
+    let out = disk.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_ricochet"))
+        .args(["run", "--threads", "2", "--quiet", "--output-dir"])
+        .arg(&out)
+        .arg(&scene)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    common::assert_full_disk_left_valid_files(&out, &stderr);
+}

@@ -357,3 +357,224 @@ fn an_error_of_rank_0_before_the_work_ends_every_rank() {
     assert!(!o.status.success());
     assert!(err.contains("cannot create the output directory"), "{err}");
 }
+
+/// `ricochet compare a b` into `out` with `threads`: plain or under `mpirun -n ranks`; its
+/// standard output with `out` replaced by `OUT`.
+fn compare_run(ranks: Option<usize>, threads: usize, a: &Path, b: &Path, out: &Path) -> String {
+    let mut c = match ranks {
+        Some(n) => {
+            let mut c = Command::new("mpirun");
+            c.args([
+                "--allow-run-as-root",
+                "--oversubscribe",
+                "-n",
+                &n.to_string(),
+            ])
+            .arg(BIN);
+            c
+        }
+        None => Command::new(BIN),
+    };
+    let o = c
+        .arg("compare")
+        .args([a, b])
+        .args([
+            "--threads",
+            &threads.to_string(),
+            "--chunk",
+            CHUNK,
+            "--output-dir",
+        ])
+        .arg(out)
+        .env_remove("RICOCHET_TEST_FAIL_RANK")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "compare on {ranks:?} ranks: {}\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).replace(&out.display().to_string(), "OUT")
+}
+
+#[test]
+fn compare_is_the_same_on_any_number_of_ranks() {
+    let dir = tempfile::tempdir().unwrap();
+    // S2 with and without spin after recoil, 90 particles each: 15 chunks of 6 per case.
+    let small = |name: &str| {
+        let text = common::shipped_text(name).replace("count = 2000", "count = 90");
+        assert!(text.contains("count = 90"), "{name}");
+        scene_file(dir.path(), name, &text)
+    };
+    let (a, b) = (small("cylinder"), small("cylinder_no_spin"));
+    let plain = dir.path().join("plain");
+    let table = compare_run(None, 1, &a, &b, &plain);
+    assert!(
+        table.contains("share of hit particles that hit again"),
+        "{table}"
+    );
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&plain)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    let names: Vec<String> = files
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for want in ["comparison.csv", "comparison.json", "concentration.hdf"] {
+        assert!(names.iter().any(|n| n == want), "{want} in {names:?}");
+    }
+    // The other ranks do track compare's particles: one that fails stops the comparison.
+    let o = Command::new("mpirun")
+        .args(["--allow-run-as-root", "--oversubscribe", "-n", "2"])
+        .arg(BIN)
+        .arg("compare")
+        .args([&a, &b])
+        .args(["--threads", "1", "--chunk", CHUNK, "--output-dir"])
+        .arg(dir.path().join("failed"))
+        .env("RICOCHET_TEST_FAIL_RANK", "1")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains("rank 1 failed"), "{err}");
+    for n in rank_counts().into_iter().filter(|&n| n > 1) {
+        for t in [1, 2] {
+            let out = dir.path().join(format!("n{n}t{t}"));
+            let what = format!("{n} ranks × {t} threads");
+            assert_eq!(
+                compare_run(Some(n), t, &a, &b, &out),
+                table,
+                "{what}: the table, once"
+            );
+            let mut got: Vec<String> = std::fs::read_dir(&out)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            got.sort();
+            assert_eq!(got, names, "{what}: the same files");
+            for name in &names {
+                let (p, q) = (plain.join(name), out.join(name));
+                if name.ends_with(".hdf") {
+                    assert_eq!(concentration(&q), concentration(&p), "{what}: {name}");
+                } else {
+                    let same = std::fs::read(&q).unwrap() == std::fs::read(&p).unwrap();
+                    assert!(same, "{what}: {name} differs");
+                }
+            }
+        }
+    }
+}
+
+/// The pid of the process of `rank` among the children of `mpirun` (`parent`).
+fn rank_pid(parent: u32, rank: usize) -> Option<i32> {
+    let want = format!("OMPI_COMM_WORLD_RANK={rank}");
+    std::fs::read_dir("/proc").ok()?.find_map(|e| {
+        let pid: i32 = e.ok()?.file_name().to_str()?.parse().ok()?;
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+        // Field 4, after the parenthesised command name, is the parent's pid.
+        let ppid: u32 = stat
+            .rsplit(')')
+            .next()?
+            .split_whitespace()
+            .nth(1)?
+            .parse()
+            .ok()?;
+        let env = std::fs::read(format!("/proc/{pid}/environ")).ok()?;
+        let mine = env.split(|&b| b == 0).any(|v| v == want.as_bytes());
+        (ppid == parent && mine).then_some(pid)
+    })
+}
+
+/// Wait for `child` to end, within a bound (not a timing: a job that hangs fails the test).
+fn wait_bounded(mut child: std::process::Child, what: &str) -> Output {
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed().as_secs() > 120 {
+            child.kill().unwrap();
+            panic!("{what}: the job did not end");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_rank_killed_by_a_signal_stops_the_job_with_valid_partial_files() {
+    let dir = tempfile::tempdir().unwrap();
+    // S2 with 400 000 particles: far from done when rank 1 is killed.
+    let text = common::shipped_text("cylinder").replace("count = 2000", "count = 400000");
+    let scene = scene_file(dir.path(), "long", &text);
+    let out = dir.path().join("out");
+    let mut c = command(Some(3), 1, &scene, &out);
+    // Time for rank 0 to close its files after mpirun's SIGTERM (see the Ctrl-C test).
+    c.env("OMPI_MCA_odls_base_sigkill_timeout", "3");
+    let child = c
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while !out.join("trajectories.hdf.tmp").exists() {
+        assert!(started.elapsed().as_secs() < 60, "the run never started");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(1000));
+    let pid = rank_pid(child.id(), 1).expect("the process of rank 1");
+    // SAFETY: kill(2) of a process this test started (through mpirun).
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGKILL) }, 0);
+    let o = wait_bounded(child, "rank 1 killed");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "non-zero exit: {err}");
+    assert!(
+        err.contains("rank 1") && err.contains("signal 9"),
+        "the message names the rank and the signal: {err}"
+    );
+    // Rank 0 closed the files with what was done: valid, incomplete, fates that add up.
+    let json: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(out.join("summary.json")).unwrap_or_else(|e| panic!("{e}: {err}")),
+    )
+    .unwrap();
+    let injected = json["particles"]["injected"].as_u64().unwrap();
+    assert!(injected < 400_000, "stopped early: {injected}");
+    assert_eq!(common::fates_total(&json), injected, "fates add up");
+    assert_eq!(
+        assert_partial(&out),
+        injected,
+        "one poly-line per counted particle"
+    );
+}
+
+#[test]
+fn a_full_disk_on_rank_0_stops_every_rank_with_the_file_named() {
+    let Some(disk) = common::SmallDisk::mount(300) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    // S2 with every step of 3000 trajectories recorded: megabytes, on a disk of 300 KiB.
+    let text = common::shipped_text("cylinder")
+        .replace("count = 2000", "count = 3000")
+        .replace("every_steps = 5", "every_steps = 1");
+    assert!(text.contains("every_steps = 1"));
+    let scene = scene_file(dir.path(), "big", &text);
+    for ranks in [2, 3] {
+        let out = disk.path().join(format!("out{ranks}"));
+        let child = command(Some(ranks), 1, &scene, &out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let o = wait_bounded(child, "full disk");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "non-zero exit: {err}");
+        common::assert_full_disk_left_valid_files(&out, &err);
+        // Every other rank says why it stopped.
+        let told = err
+            .matches("error: rank 0 failed: it could not write")
+            .count();
+        assert_eq!(told, ranks - 1, "{err}");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}

@@ -160,9 +160,6 @@ fn bench_scene(label: &str, path: &Path, particles: Option<u64>, threads: &[usiz
 /// Run `ricochet bench`.
 pub fn run(args: &BenchArgs) -> CliResult {
     let threads: Vec<usize> = args.threads.iter().map(|&t| t as usize).collect();
-    // Under an MPI launcher, S2 and S3 run over every rank; rank 0 prints.
-    #[cfg(feature = "mpi")]
-    let _membership = ricochet::run::cluster::join()?;
     let root = ricochet::run::is_root();
     let now = chrono::Local::now().format("%Y-%m-%d %H:%M %z");
     if root {

@@ -22,6 +22,10 @@ pub struct CompareArgs {
     /// Multiply every injector's particle count by K in both scenes (uncertainty check: K = 2).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub particles_scale: u32,
+    /// Particles per chunk, the unit of work given to the threads (and to each MPI rank). The
+    /// results do not depend on it.
+    #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(1..))]
+    pub chunk: u32,
     /// Do not print the table.
     #[arg(long)]
     pub quiet: bool,
@@ -45,9 +49,14 @@ pub fn run(args: &CompareArgs) -> CliResult {
     let opts = CompareOptions {
         threads,
         particles_scale: args.particles_scale,
+        chunk: args.chunk as usize,
         ..Default::default()
     };
+    // Under an MPI job of several ranks every rank tracks its share; rank 0 writes and prints.
     let c = compare(&a, &b, &opts)?;
+    if !ricochet::run::is_root() {
+        return Ok(());
+    }
     let (written, notes) = output::write_all(&c, &dir)?;
     if !args.quiet {
         print!("{}", table::text(&c));

@@ -72,18 +72,93 @@ pub enum Command {
     Check(check::CheckArgs),
 }
 
+impl Command {
+    /// The command's name on the command line.
+    fn name(&self) -> &'static str {
+        match self {
+            Self::Impact(_) => "impact",
+            Self::Curves(_) => "curves",
+            Self::Run(_) => "run",
+            Self::Plot(_) => "plot",
+            Self::Accuracy(_) => "accuracy",
+            Self::Bench(_) => "bench",
+            Self::Compare(_) => "compare",
+            Self::Check(_) => "check",
+        }
+    }
+
+    /// Whether the command shares its particles out over the ranks of an MPI job (`run`,
+    /// `bench`, `compare`); the others run once, on rank 0.
+    fn distributed(&self) -> bool {
+        matches!(self, Self::Run(_) | Self::Bench(_) | Self::Compare(_))
+    }
+
+    fn execute(&self) -> CliResult {
+        match self {
+            Self::Impact(a) => impact::run(a),
+            Self::Curves(a) => curves::run(a),
+            Self::Check(a) => check::run(a),
+            Self::Run(a) => run::run_command(a),
+            Self::Plot(a) => plot::run(a),
+            Self::Accuracy(a) => accuracy::run(a),
+            Self::Bench(a) => bench::run(a),
+            Self::Compare(a) => compare::run(a),
+        }
+    }
+}
+
+/// Whether this process runs `command`: always, except that under an MPI job of several ranks
+/// a command that does not share its work out runs on rank 0 alone (once, not once per rank),
+/// and rank 0 says so.
+fn runs_here(command: &Command) -> bool {
+    let Some((rank, ranks)) = job() else {
+        return true;
+    };
+    if ranks < 2 || command.distributed() {
+        return true;
+    }
+    if rank != 0 {
+        return false;
+    }
+    // `accuracy` times integrator runs one after another: ranks sharing its cores would
+    // distort the figures, so it runs alone even if it could be split.
+    let why = match command {
+        Command::Accuracy(_) => " (its wall times are only fair alone)",
+        _ => "",
+    };
+    eprintln!(
+        "note: under MPI only run, bench and compare share their work out over the ranks; `ricochet {}` runs once, on rank 0{why}; the other {} rank(s) do nothing",
+        command.name(),
+        ranks - 1
+    );
+    true
+}
+
+/// `(rank, ranks)` of the MPI job this process joined, `None` for a plain process.
+fn job() -> Option<(usize, usize)> {
+    #[cfg(feature = "mpi")]
+    return ricochet::run::cluster::ranks();
+    #[cfg(not(feature = "mpi"))]
+    None
+}
+
 /// Parse the command line, run the command, return the process exit code.
 pub fn main() -> i32 {
     let cli = Cli::parse();
-    let result = match &cli.command {
-        Command::Impact(a) => impact::run(a),
-        Command::Curves(a) => curves::run(a),
-        Command::Check(a) => check::run(a),
-        Command::Run(a) => run::run_command(a),
-        Command::Plot(a) => plot::run(a),
-        Command::Accuracy(a) => accuracy::run(a),
-        Command::Bench(a) => bench::run(a),
-        Command::Compare(a) => compare::run(a),
+    // Under an MPI launcher, this process is one rank of a job (MPI is finalised when the
+    // membership is dropped, after the error, if any, is printed).
+    #[cfg(feature = "mpi")]
+    let _membership = match ricochet::run::cluster::join() {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    let result = if runs_here(&cli.command) {
+        cli.command.execute()
+    } else {
+        Ok(())
     };
     match result {
         Ok(()) => 0,

@@ -107,9 +107,6 @@ fn install_stop_handler(flag: &Arc<AtomicBool>) {
 /// Run `ricochet run`.
 pub fn run_command(args: &RunArgs) -> CliResult {
     check_picture::<Picture>("--plot", args.plot.as_deref())?;
-    // Under an MPI launcher, this process is one rank of the run (finalised when dropped).
-    #[cfg(feature = "mpi")]
-    let _membership = ricochet::run::cluster::join()?;
     let root = ricochet::run::is_root();
     let scene = scene::load(&args.scene)?;
     if root {

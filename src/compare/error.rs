@@ -40,6 +40,9 @@ pub enum CompareError {
     NotLineInjection,
     #[error(transparent)]
     Threads(#[from] crate::run::ThreadsError),
+    /// Another rank of an MPI job failed (its message names the rank).
+    #[error(transparent)]
+    Job(#[from] Box<crate::run::RunError>),
     #[error(
         "{}: compare needs a body (body 0 sets the leading edge, the length scale R and the station x_c)",
         scene.display()

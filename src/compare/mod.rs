@@ -52,7 +52,7 @@ use crate::record::collect::{CollectSpec, Collector, GridSpec, ParticleResult};
 use crate::record::concentration::{ConcentrationGrid, Normalisation};
 use crate::record::summary::Summary;
 use crate::record::walls::WallMap;
-use crate::run::{Execution, Sequential, map_particles, thread_pool};
+use crate::run::{Execution, MapFailure, map_job, thread_pool};
 use crate::scene::Scene;
 use crate::world::World;
 pub use error::CompareError;
@@ -74,6 +74,9 @@ pub struct CompareOptions {
     pub max_trajectories: usize,
     /// Half-width of the stagnation-line band of the layer width, in units of R.
     pub band_half_width: f64,
+    /// Particles per chunk, the unit of work of a thread and of an MPI rank (≥ 1; the results
+    /// do not depend on it).
+    pub chunk: usize,
     /// Fraction of the peak at which the reflected layer ends.
     pub layer_threshold: f64,
 }
@@ -86,6 +89,7 @@ impl Default for CompareOptions {
             grid: None,
             max_trajectories: 160,
             band_half_width: 0.25,
+            chunk: 512,
             layer_threshold: 0.05,
         }
     }
@@ -418,8 +422,8 @@ pub fn compare(a: &Scene, b: &Scene, opts: &CompareOptions) -> Result<Comparison
         stride,
         opts,
     };
-    let ca = run_case(&a, &wa, &inits, &pool, &setup);
-    let cb = run_case(&b, &wb, &inits, &pool, &setup);
+    let ca = run_case(&a, &wa, &inits, &pool, &setup)?;
+    let cb = run_case(&b, &wb, &inits, &pool, &setup)?;
     let bodies = (0..wa.walls.len())
         .map(|i| {
             wa.walls
@@ -487,7 +491,6 @@ struct CaseSetup<'a> {
     opts: &'a CompareOptions,
 }
 
-const CHUNK: usize = 512;
 const MAX_IMPACT_POINTS: usize = 200_000;
 
 /// What a case gathers from its particles, in particle order.
@@ -611,14 +614,16 @@ impl Gathered {
 }
 
 /// Track `inits` in `world` with the collector (trajectories of every `stride`-th particle,
-/// impacts, the grid) and the path metrics, and measure the case.
+/// impacts, the grid) and the path metrics, and measure the case. Under an MPI job of several
+/// ranks the particles are shared out over the ranks ([`map_job`], as `run` does) and only
+/// rank 0's case holds them (the other ranks' cases are empty: they write nothing).
 fn run_case(
     scene: &Scene,
     world: &World,
     inits: &[ParticleInit],
     pool: &rayon::ThreadPool,
     s: &CaseSetup<'_>,
-) -> Case {
+) -> Result<Case, CompareError> {
     let started = std::time::Instant::now();
     let r = s.reference;
     // Pictures: sample every 1/20 of the time the free stream takes to cross R.
@@ -647,12 +652,17 @@ fn run_case(
         Ok::<(), Infallible>(())
     };
     let exec = Execution::uninterrupted(pool);
-    let mut work = Sequential::new(inits.len() as u64, CHUNK);
-    let Ok(_) = map_particles(world, inits, &mut work, exec, observer, &mut sink);
+    let per_rank = match map_job(world, inits, s.opts.chunk, exec, observer, &mut sink) {
+        Ok((_, per_rank)) => per_rank,
+        Err(MapFailure::Sink(never)) => match never {},
+        Err(MapFailure::Run(e)) => return Err(Box::new(e).into()),
+    };
     gathered
         .summary
         .set_wall_time(started.elapsed().as_secs_f64());
-    gathered.into_case(scene, s)
+    gathered.summary.ranks = crate::run::job_ranks();
+    gathered.summary.timing.per_rank = per_rank;
+    Ok(gathered.into_case(scene, s))
 }
 
 #[cfg(test)]

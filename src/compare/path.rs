@@ -147,6 +147,108 @@ impl Observer for PathObserver {
     fn end(&mut self, _fate: Fate, _last: &ParticleState) {}
 }
 
+/// The reflected path travels between MPI ranks ([`crate::run::map_job`]) beside the
+/// particle's result: a presence byte before each optional part, values as their bits.
+#[cfg(feature = "mpi")]
+mod wire {
+    use super::{Crossing, FirstImpact, ReflectedPath};
+    use crate::run::wire::{Reader, Wire, WireError, Writer};
+
+    /// `Some` as 1 and the value, `None` as 0.
+    fn put_opt<T>(w: &mut Writer, v: &Option<T>, put: impl Fn(&mut Writer, &T)) {
+        match v {
+            Some(x) => {
+                w.u8(1);
+                put(w, x);
+            }
+            None => w.u8(0),
+        }
+    }
+
+    fn get_opt<T>(
+        r: &mut Reader<'_>,
+        get: impl Fn(&mut Reader<'_>) -> Result<T, WireError>,
+    ) -> Result<Option<T>, WireError> {
+        match r.u8()? {
+            0 => Ok(None),
+            1 => get(r).map(Some),
+            _ => Err(WireError("bad presence byte")),
+        }
+    }
+
+    impl Wire for ReflectedPath {
+        fn put(&self, w: &mut Writer) {
+            put_opt(w, &self.first_impact, |w, f| {
+                w.usize(f.body);
+                w.xy(f.point.x, f.point.y);
+                w.xy(f.centre.x, f.centre.y);
+                w.f64(f.time);
+                w.f64(f.omega_out);
+                w.f64(f.speed_out);
+                w.xy(f.vel_out.x, f.vel_out.y);
+            });
+            put_opt(w, &self.x_min, |w, x| w.f64(*x));
+            put_opt(w, &self.crossing, |w, c| w.xy(c.t, c.y));
+        }
+        fn get(r: &mut Reader<'_>) -> Result<Self, WireError> {
+            Ok(Self {
+                first_impact: get_opt(r, |r| {
+                    Ok(FirstImpact {
+                        body: r.usize()?,
+                        point: r.point2()?,
+                        centre: r.point2()?,
+                        time: r.f64()?,
+                        omega_out: r.f64()?,
+                        speed_out: r.f64()?,
+                        vel_out: r.vec2()?,
+                    })
+                })?,
+                x_min: get_opt(r, |r| r.f64())?,
+                crossing: get_opt(r, |r| {
+                    Ok(Crossing {
+                        t: r.f64()?,
+                        y: r.f64()?,
+                    })
+                })?,
+            })
+        }
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+        use crate::run::wire::{decode, encode};
+        use crate::state::{Point2, Vec2};
+
+        #[test]
+        fn reflected_paths_round_trip_exactly_and_a_cut_message_is_refused() {
+            let hit = ReflectedPath {
+                first_impact: Some(FirstImpact {
+                    body: 2,
+                    point: Point2::new(-0.05, 0.01),
+                    centre: Point2::new(-0.0501, 0.0101),
+                    time: 1.25e-3,
+                    omega_out: -3.5e4,
+                    speed_out: 80.5,
+                    vel_out: Vec2::new(-20.0, 78.0),
+                }),
+                x_min: Some(-0.0612),
+                crossing: Some(Crossing { t: 2e-3, y: 0.033 }),
+            };
+            let partial = ReflectedPath {
+                crossing: None,
+                ..hit
+            };
+            let all = vec![hit, ReflectedPath::default(), partial];
+            let bytes = encode(&all);
+            assert_eq!(decode::<ReflectedPath>(&bytes), Ok(all));
+            for cut in [1, 9, bytes.len() / 2, bytes.len() - 1] {
+                assert!(decode::<ReflectedPath>(&bytes[..cut]).is_err(), "cut {cut}");
+            }
+        }
+    }
+}
+
 /// Golden-section search for the minimum of `f` on [a, b] (assumed unimodal there): returns
 /// (θ, f(θ)) with the bracket shrunk below 1e-13 (at most 80 iterations).
 pub fn golden_min(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {

@@ -366,6 +366,7 @@ fn without_timing(s: &crate::record::summary::Summary) -> serde_json::Value {
     if let Some(o) = v.as_object_mut() {
         o.remove("timing");
         o.remove("threads");
+        o.remove("ranks");
         o.remove("outputs");
         // What only a run into an output directory records (none of the comparison's).
         for k in ["date", "command_line", "scene_path", "stale_files"] {

@@ -33,25 +33,25 @@ impl<'a> Reader<'a> {
         self.0 = rest;
         Ok(*head)
     }
-    fn u8(&mut self) -> Result<u8, WireError> {
+    pub fn u8(&mut self) -> Result<u8, WireError> {
         Ok(self.take::<1>()?[0])
     }
-    fn u32(&mut self) -> Result<u32, WireError> {
+    pub fn u32(&mut self) -> Result<u32, WireError> {
         Ok(u32::from_le_bytes(self.take()?))
     }
-    fn u64(&mut self) -> Result<u64, WireError> {
+    pub fn u64(&mut self) -> Result<u64, WireError> {
         Ok(u64::from_le_bytes(self.take()?))
     }
-    fn usize(&mut self) -> Result<usize, WireError> {
+    pub fn usize(&mut self) -> Result<usize, WireError> {
         usize::try_from(self.u64()?).map_err(|_| WireError("index out of range"))
     }
-    fn f64(&mut self) -> Result<f64, WireError> {
+    pub fn f64(&mut self) -> Result<f64, WireError> {
         Ok(f64::from_bits(self.u64()?))
     }
-    fn vec2(&mut self) -> Result<Vec2, WireError> {
+    pub fn vec2(&mut self) -> Result<Vec2, WireError> {
         Ok(Vec2::new(self.f64()?, self.f64()?))
     }
-    fn point2(&mut self) -> Result<Point2, WireError> {
+    pub fn point2(&mut self) -> Result<Point2, WireError> {
         Ok(Point2::new(self.f64()?, self.f64()?))
     }
     /// Whether every byte was read.
@@ -65,22 +65,22 @@ impl<'a> Reader<'a> {
 pub struct Writer(pub Vec<u8>);
 
 impl Writer {
-    fn u8(&mut self, v: u8) {
+    pub fn u8(&mut self, v: u8) {
         self.0.push(v);
     }
-    fn u32(&mut self, v: u32) {
+    pub fn u32(&mut self, v: u32) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn u64(&mut self, v: u64) {
+    pub fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn usize(&mut self, v: usize) {
+    pub fn usize(&mut self, v: usize) {
         self.u64(v as u64);
     }
-    fn f64(&mut self, v: f64) {
+    pub fn f64(&mut self, v: f64) {
         self.u64(v.to_bits());
     }
-    fn xy(&mut self, x: f64, y: f64) {
+    pub fn xy(&mut self, x: f64, y: f64) {
         self.f64(x);
         self.f64(y);
     }
@@ -382,13 +382,32 @@ impl Wire for Residence {
     }
 }
 
-impl Wire for (usize, u32) {
+impl Wire for usize {
     fn put(&self, w: &mut Writer) {
-        w.usize(self.0);
-        w.u32(self.1);
+        w.usize(*self);
     }
     fn get(r: &mut Reader<'_>) -> Result<Self, WireError> {
-        Ok((r.usize()?, r.u32()?))
+        r.usize()
+    }
+}
+
+impl Wire for u32 {
+    fn put(&self, w: &mut Writer) {
+        w.u32(*self);
+    }
+    fn get(r: &mut Reader<'_>) -> Result<Self, WireError> {
+        r.u32()
+    }
+}
+
+/// A pair, first then second (a particle's result and what another observer measured).
+impl<A: Wire, B: Wire> Wire for (A, B) {
+    fn put(&self, w: &mut Writer) {
+        self.0.put(w);
+        self.1.put(w);
+    }
+    fn get(r: &mut Reader<'_>) -> Result<Self, WireError> {
+        Ok((A::get(r)?, B::get(r)?))
     }
 }
 

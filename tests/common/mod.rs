@@ -88,3 +88,71 @@ pub fn fates_total(summary: &serde_json::Value) -> u64 {
         })
         .sum()
 }
+
+/// A real small file system (tmpfs of a given size) mounted on a fresh directory: a disk that
+/// fills up. Unmounted when dropped. Mounting needs root; `None` (with a note on stderr) for
+/// another user, and a panic if root cannot mount (the test must not pass unseen there).
+pub struct SmallDisk {
+    pub dir: tempfile::TempDir,
+}
+
+impl SmallDisk {
+    pub fn mount(kib: u32) -> Option<Self> {
+        let dir = tempfile::tempdir().unwrap();
+        let o = std::process::Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={kib}k"), "tmpfs"])
+            .arg(dir.path())
+            .output()
+            .expect("mount");
+        if o.status.success() {
+            return Some(Self { dir });
+        }
+        // SAFETY: geteuid has no preconditions.
+        let root = unsafe { libc::geteuid() } == 0;
+        let why = String::from_utf8_lossy(&o.stderr);
+        assert!(!root, "root could not mount a tmpfs: {why}");
+        eprintln!("skipped: a full-disk test needs root to mount a small tmpfs ({why})");
+        None
+    }
+
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount")
+            .arg(self.dir.path())
+            .status();
+    }
+}
+
+/// What a run that filled its disk left in `out`, given its standard error: the message names
+/// the file it could not write and the cause; that file is neither under its final name nor
+/// as a `.tmp`; every other file is valid VTKHDF marked incomplete (the run stopped early);
+/// there is no `summary.json`.
+pub fn assert_full_disk_left_valid_files(out: &Path, stderr: &str) {
+    assert!(stderr.contains("No space left on device"), "{stderr}");
+    let named = ["trajectories.hdf", "impacts.hdf", "concentration.hdf"]
+        .into_iter()
+        .find(|f| stderr.contains(&format!("error: {}", out.join(f).display())))
+        .unwrap_or_else(|| panic!("the message names the file: {stderr}"));
+    assert!(!out.join(named).exists(), "{named} under its final name");
+    assert!(!out.join(format!("{named}.tmp")).exists(), "{named}.tmp");
+    assert!(
+        !out.join("summary.json").exists(),
+        "no summary of a failed run"
+    );
+    for e in std::fs::read_dir(out).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(name.ends_with(".hdf"), "{name} left");
+        if name == "concentration.hdf" {
+            assert!(ricochet::io::vtkhdf::read_image_data(&p).is_ok(), "{name}");
+        } else {
+            let g = ricochet::io::vtkhdf::read_unstructured_grid(&p).unwrap();
+            assert_eq!(g.complete, Some(0), "{name} marked incomplete");
+        }
+    }
+}

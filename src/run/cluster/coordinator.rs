@@ -205,12 +205,20 @@ where
             // `mpirun` kills every rank soon after its SIGTERM (and at once when a rank died):
             // the files are closed without the ranks that have not answered by then.
             if interrupted_at.is_some_and(|t| t.elapsed() > INTERRUPT_GRACE) {
+                let mut silent = Vec::new();
                 for (r, f) in finished.iter_mut().enumerate().skip(1) {
                     if !*f {
                         st.board.abandon(r);
                         *f = true;
+                        silent.push(r.to_string());
                         ABANDONED.store(true, Ordering::SeqCst);
                     }
+                }
+                if !silent.is_empty() {
+                    eprintln!(
+                        "rank 0: rank(s) {} did not answer after the stop (killed or lost?); the files are closed without their chunks in progress",
+                        silent.join(", ")
+                    );
                 }
             }
             // The local engine: its end first, so that nothing it sent is missed below.
@@ -304,6 +312,13 @@ where
     st.progress.finish();
     work[0].rank = 0;
     work[0].impacts = local_impacts.load(Ordering::Relaxed);
+    // Rank 0 could not write (a full disk): the other ranks stop with an error too.
+    if st.sink_error.is_some() && st.failure.is_none() {
+        st.failure = Some((
+            0,
+            "it could not write the output files (its message says why)".into(),
+        ));
+    }
     let end = match &st.failure {
         Some((rank, message)) => {
             let mut b = u64s(&[1, *rank as u64]);
