@@ -149,7 +149,10 @@ pub fn assert_full_disk_left_valid_files(out: &Path, stderr: &str) {
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
         assert!(name.ends_with(".hdf"), "{name} left");
         if name == "concentration.hdf" {
-            assert!(ricochet::io::vtkhdf::read_image_data(&p).is_ok(), "{name}");
+            assert!(
+                ricochet::io::vtkhdf::read_cell_surface(&p).is_ok(),
+                "{name}"
+            );
         } else {
             let g = ricochet::io::vtkhdf::read_unstructured_grid(&p).unwrap();
             assert_eq!(g.complete, Some(0), "{name} marked incomplete");

@@ -18,7 +18,7 @@ use ndarray::{IxDyn, s};
 
 use super::schema::{CHUNK_ROWS, DEFLATE_LEVEL};
 use crate::io::IoError;
-use crate::io::error::{Hdf5Context, invalid};
+use crate::io::error::Hdf5Context;
 
 /// The value types of the datasets: plain numbers, whose bytes are their value.
 pub(crate) trait Plain: H5Type + Copy + Default {}
@@ -127,23 +127,29 @@ pub(crate) fn append_rows<T: Plain>(
         let row0 = (first + k * CHUNK_ROWS) as u64;
         let offset = [row0, 0u64];
         // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is valid
-        // for `data.len()` bytes; HDF5 calls are serialised by the library lock.
-        let status = hdf5::sync::sync(|| unsafe {
-            H5Dwrite_chunk(
-                ds.id(),
-                H5P_DEFAULT,
-                mask,
-                offset.as_ptr(),
-                data.len(),
-                data.as_ptr().cast(),
-            )
-        });
-        if status < 0 {
-            return Err(invalid(
-                path,
-                format!("{}: could not write chunk at row {row0}", what()),
-            ));
-        }
+        // for `data.len()` bytes; HDF5 calls are serialised by the library lock, under which
+        // the error stack of a failed call is read (it carries the system's reason, e.g. a
+        // full disk).
+        hdf5::sync::sync(|| {
+            let status = unsafe {
+                H5Dwrite_chunk(
+                    ds.id(),
+                    H5P_DEFAULT,
+                    mask,
+                    offset.as_ptr(),
+                    data.len(),
+                    data.as_ptr().cast(),
+                )
+            };
+            if status < 0 {
+                Err(hdf5::Error::query().unwrap_or_else(|e| e))
+            } else {
+                Ok(())
+            }
+        })
+        .ctx(path, || {
+            format!("{}: write the chunk at row {row0}", what())
+        })?;
     }
     Ok(())
 }

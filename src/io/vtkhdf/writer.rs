@@ -62,6 +62,10 @@ pub struct UnstructuredGridWriter {
     pending: CellBatch,
     /// Write out when `pending` holds this many points (or cells).
     buffer_points: usize,
+    /// A write-out failed: what HDF5 holds on disk is not known to be consistent (a full disk
+    /// can fail a chunk after the datasets grew, and the rollback is best effort), so the file
+    /// is discarded at the end instead of renamed.
+    damaged: bool,
 }
 
 /// Default [`UnstructuredGridWriter::set_buffer_points`]: 65 536 points (a few MB of values).
@@ -97,6 +101,7 @@ impl UnstructuredGridWriter {
             n_points: 0,
             n_cells: 0,
             buffer_points: DEFAULT_BUFFER_POINTS,
+            damaged: false,
         };
         w.flush_file()?;
         Ok(w)
@@ -244,6 +249,7 @@ impl UnstructuredGridWriter {
             }
             Err(e) => {
                 self.rollback();
+                self.damaged = true;
                 Err(e)
             }
         }
@@ -313,8 +319,8 @@ impl UnstructuredGridWriter {
 
     /// Write out the buffered cells, mark the file complete (`complete = 1`), close it and
     /// rename it to the final name. Returns the final path. If the write-out fails, the file is
-    /// still closed and renamed, as a partial file (`complete = 0`) holding the cells written
-    /// before, and the write-out error is returned.
+    /// closed and removed (what HDF5 left on a failing disk is not known to be consistent) and
+    /// the write-out error is returned.
     pub fn finish(mut self) -> Result<PathBuf, IoError> {
         match self.flush() {
             Ok(()) => self.close_and_rename(true),
@@ -326,8 +332,8 @@ impl UnstructuredGridWriter {
     }
 
     /// Write out the buffered cells, then close the file with `complete = 0` (a valid file
-    /// with every cell appended) and rename it to the final name. This is also what dropping
-    /// an unfinished writer does.
+    /// with every cell appended) and rename it to the final name — unless a write-out failed,
+    /// then the file is removed. This is also what dropping an unfinished writer does.
     pub fn finish_partial(mut self) -> Result<PathBuf, IoError> {
         let flushed = self.flush();
         let renamed = self.close_and_rename(false);
@@ -348,6 +354,11 @@ impl UnstructuredGridWriter {
             // A file that could not be closed (a full disk) may not open: never leave it.
             self.staged.discard();
             return Err(e);
+        }
+        if self.damaged {
+            // Never leave a file whose write-out failed, even if it closed.
+            self.staged.discard();
+            return Err(invalid(p, "discarded: an earlier write to it failed"));
         }
         self.staged.commit()
     }
