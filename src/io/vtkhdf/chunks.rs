@@ -15,13 +15,14 @@ use hdf5::{Dataset, H5Type};
 use hdf5_sys::h5d::H5Dwrite_chunk;
 use hdf5_sys::h5p::H5P_DEFAULT;
 use ndarray::{IxDyn, s};
+use rayon::prelude::*;
 
 use super::schema::{CHUNK_ROWS, DEFLATE_LEVEL};
 use crate::io::IoError;
 use crate::io::error::{Hdf5Context, invalid};
 
 /// The value types of the datasets: plain numbers, whose bytes are their value.
-pub(crate) trait Plain: H5Type + Copy + Default {}
+pub(crate) trait Plain: H5Type + Copy + Default + Send + Sync {}
 impl Plain for f64 {}
 impl Plain for i64 {}
 impl Plain for i32 {}
@@ -106,24 +107,13 @@ pub(crate) fn append_rows<T: Plain>(
     }
     let size = std::mem::size_of::<T>();
     let per_chunk = CHUNK_ROWS * components;
-    let mut padded: Vec<T> = Vec::new();
-    let mut shuffled = Vec::with_capacity(per_chunk * size);
-    for (k, piece) in rows.chunks(per_chunk).enumerate() {
-        let whole = if piece.len() == per_chunk {
-            piece
-        } else {
-            padded.clear();
-            padded.extend_from_slice(piece);
-            padded.resize(per_chunk, T::default());
-            &padded
-        };
-        shuffle(bytes_of(whole), size, &mut shuffled);
-        let compressed = deflate(&shuffled, u32::from(DEFLATE_LEVEL));
-        // Filter mask: bit i set = filter i of the pipeline (0 shuffle, 1 deflate) skipped.
-        let (mask, data) = match &compressed {
-            Some(z) => (0u32, z.as_slice()),
-            None => (1u32 << 1, shuffled.as_slice()),
-        };
+    // The chunks are filtered in parallel (rayon's global pool, not the trackers'), then
+    // handed to HDF5 one by one in order.
+    let filtered: Vec<(u32, Vec<u8>)> = rows
+        .par_chunks(per_chunk)
+        .map(|piece| filter_chunk(piece, per_chunk, size))
+        .collect();
+    for (k, (mask, data)) in filtered.iter().enumerate() {
         let row0 = (first + k * CHUNK_ROWS) as u64;
         let offset = [row0, 0u64];
         // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is valid
@@ -132,7 +122,7 @@ pub(crate) fn append_rows<T: Plain>(
             H5Dwrite_chunk(
                 ds.id(),
                 H5P_DEFAULT,
-                mask,
+                *mask,
                 offset.as_ptr(),
                 data.len(),
                 data.as_ptr().cast(),
@@ -146,6 +136,27 @@ pub(crate) fn append_rows<T: Plain>(
         }
     }
     Ok(())
+}
+
+/// One chunk's rows (`piece`, at most `per_chunk` values of `size` bytes; a short last chunk
+/// is padded with zeros) shuffled and deflated: the filter mask (bit i set = filter i of the
+/// pipeline skipped: 0 shuffle, 1 deflate) and the bytes to store.
+fn filter_chunk<T: Plain>(piece: &[T], per_chunk: usize, size: usize) -> (u32, Vec<u8>) {
+    let padded;
+    let whole = if piece.len() == per_chunk {
+        piece
+    } else {
+        let mut p = piece.to_vec();
+        p.resize(per_chunk, T::default());
+        padded = p;
+        &padded
+    };
+    let mut shuffled = Vec::with_capacity(per_chunk * size);
+    shuffle(bytes_of(whole), size, &mut shuffled);
+    match deflate(&shuffled, u32::from(DEFLATE_LEVEL)) {
+        Some(z) => (0, z),
+        None => (1 << 1, shuffled),
+    }
 }
 
 #[cfg(test)]
