@@ -129,17 +129,15 @@ impl Drop for SmallDisk {
 }
 
 /// What a run that filled its disk left in `out`, given its standard error: the message names
-/// the file it could not write and the cause; that file is neither under its final name nor
-/// as a `.tmp`; every other file is valid VTKHDF marked incomplete (the run stopped early);
-/// there is no `summary.json`.
+/// a file it could not write and the cause; no `.tmp` and no `summary.json` is left; every file
+/// left under its final name is valid VTKHDF marked incomplete (the run stopped early), each
+/// poly-line or vertex with its own points and no point left over.
 pub fn assert_full_disk_left_valid_files(out: &Path, stderr: &str) {
     assert!(stderr.contains("No space left on device"), "{stderr}");
     let named = ["trajectories.hdf", "impacts.hdf", "concentration.hdf"]
         .into_iter()
-        .find(|f| stderr.contains(&format!("error: {}", out.join(f).display())))
-        .unwrap_or_else(|| panic!("the message names the file: {stderr}"));
-    assert!(!out.join(named).exists(), "{named} under its final name");
-    assert!(!out.join(format!("{named}.tmp")).exists(), "{named}.tmp");
+        .any(|f| stderr.contains(&format!("error: {}", out.join(f).display())));
+    assert!(named, "the message names the file: {stderr}");
     assert!(
         !out.join("summary.json").exists(),
         "no summary of a failed run"
@@ -147,12 +145,21 @@ pub fn assert_full_disk_left_valid_files(out: &Path, stderr: &str) {
     for e in std::fs::read_dir(out).unwrap() {
         let p = e.unwrap().path();
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
-        assert!(name.ends_with(".hdf"), "{name} left");
+        assert!(name.ends_with(".hdf"), "{name} left: {stderr}");
         if name == "concentration.hdf" {
             assert!(ricochet::io::vtkhdf::read_image_data(&p).is_ok(), "{name}");
-        } else {
-            let g = ricochet::io::vtkhdf::read_unstructured_grid(&p).unwrap();
-            assert_eq!(g.complete, Some(0), "{name} marked incomplete");
+            continue;
         }
+        let g = ricochet::io::vtkhdf::read_unstructured_grid(&p)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(g.complete, Some(0), "{name} marked incomplete");
+        let used: usize = (0..g.types.len())
+            .map(|c| g.cell_points(c).unwrap().len())
+            .sum();
+        assert_eq!(
+            used,
+            g.points.len(),
+            "{name}: points of its cells: {stderr}"
+        );
     }
 }

@@ -126,23 +126,33 @@ pub(crate) fn append_rows<T: Plain>(
         };
         let row0 = (first + k * CHUNK_ROWS) as u64;
         let offset = [row0, 0u64];
-        // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is valid
-        // for `data.len()` bytes; HDF5 calls are serialised by the library lock.
-        let status = hdf5::sync::sync(|| unsafe {
-            H5Dwrite_chunk(
-                ds.id(),
-                H5P_DEFAULT,
-                mask,
-                offset.as_ptr(),
-                data.len(),
-                data.as_ptr().cast(),
-            )
+        // HDF5's error stack is read at once, under the same lock: it says why (a full disk:
+        // `No space left on device`), which the message must carry.
+        let failed = hdf5::sync::sync(|| {
+            // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is
+            // valid for `data.len()` bytes; HDF5 calls are serialised by the library lock.
+            let status = unsafe {
+                H5Dwrite_chunk(
+                    ds.id(),
+                    H5P_DEFAULT,
+                    mask,
+                    offset.as_ptr(),
+                    data.len(),
+                    data.as_ptr().cast(),
+                )
+            };
+            (status < 0).then(hdf5::Error::query)
         });
-        if status < 0 {
-            return Err(invalid(
-                path,
-                format!("{}: could not write chunk at row {row0}", what()),
-            ));
+        if let Some(stack) = failed {
+            let what = format!("{}: could not write chunk at row {row0}", what());
+            return Err(match stack {
+                Ok(source) => IoError::Hdf5 {
+                    path: path.to_path_buf(),
+                    what,
+                    source,
+                },
+                Err(_) => invalid(path, what),
+            });
         }
     }
     Ok(())

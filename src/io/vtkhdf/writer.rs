@@ -62,6 +62,9 @@ pub struct UnstructuredGridWriter {
     pending: CellBatch,
     /// Write out when `pending` holds this many points (or cells).
     buffer_points: usize,
+    /// A failed write-out could not be undone (a full disk): the file is not consistent and
+    /// is removed instead of renamed.
+    inconsistent: bool,
 }
 
 /// Default [`UnstructuredGridWriter::set_buffer_points`]: 65 536 points (a few MB of values).
@@ -97,6 +100,7 @@ impl UnstructuredGridWriter {
             n_points: 0,
             n_cells: 0,
             buffer_points: DEFAULT_BUFFER_POINTS,
+            inconsistent: false,
         };
         w.flush_file()?;
         Ok(w)
@@ -243,7 +247,9 @@ impl UnstructuredGridWriter {
                 Ok(())
             }
             Err(e) => {
-                self.rollback();
+                if !self.rollback() {
+                    self.inconsistent = true;
+                }
                 Err(e)
             }
         }
@@ -291,24 +297,25 @@ impl UnstructuredGridWriter {
         w(&ds.number_of_cells, nc)
     }
 
-    /// Shrink every dataset back to the committed counts and rewrite the counts.
-    fn rollback(&self) {
-        let Some(ds) = &self.ds else { return };
+    /// Shrink every dataset back to the committed counts and rewrite the counts; whether every
+    /// step succeeded.
+    fn rollback(&self) -> bool {
+        let Some(ds) = &self.ds else { return true };
         let (np, nc) = (self.n_points, self.n_cells);
-        let _ = resize_rows(&ds.points, np);
-        let _ = resize_rows(&ds.connectivity, np);
-        let _ = resize_rows(&ds.types, nc);
-        let _ = resize_rows(&ds.offsets, nc + 1);
+        let mut ok = resize_rows(&ds.points, np).is_ok();
+        ok &= resize_rows(&ds.connectivity, np).is_ok();
+        ok &= resize_rows(&ds.types, nc).is_ok();
+        ok &= resize_rows(&ds.offsets, nc + 1).is_ok();
         for d in &ds.point_arrays {
-            let _ = resize_rows(d, np);
+            ok &= resize_rows(d, np).is_ok();
         }
         for d in &ds.cell_arrays {
-            let _ = resize_rows(d, nc);
+            ok &= resize_rows(d, nc).is_ok();
         }
-        let _ = ds.number_of_points.write(&[np as i64]);
-        let _ = ds.number_of_connectivity_ids.write(&[np as i64]);
-        let _ = ds.number_of_cells.write(&[nc as i64]);
-        let _ = self.flush_file();
+        ok &= ds.number_of_points.write(&[np as i64]).is_ok();
+        ok &= ds.number_of_connectivity_ids.write(&[np as i64]).is_ok();
+        ok &= ds.number_of_cells.write(&[nc as i64]).is_ok();
+        ok & self.flush_file().is_ok()
     }
 
     /// Write out the buffered cells, mark the file complete (`complete = 1`), close it and
@@ -340,6 +347,14 @@ impl UnstructuredGridWriter {
         let Some(file) = self.file.take() else {
             return Err(invalid(p, "writer already finished"));
         };
+        if self.inconsistent {
+            drop(file);
+            self.staged.discard();
+            return Err(invalid(
+                p,
+                "a failed write could not be undone, so the file is removed",
+            ));
+        }
         let mark = file
             .attr(COMPLETE)
             .and_then(|a| a.write_scalar(&u8::from(complete)));
