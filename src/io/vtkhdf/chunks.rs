@@ -18,7 +18,7 @@ use ndarray::{IxDyn, s};
 
 use super::schema::{CHUNK_ROWS, DEFLATE_LEVEL};
 use crate::io::IoError;
-use crate::io::error::{Hdf5Context, invalid};
+use crate::io::error::Hdf5Context;
 
 /// The value types of the datasets: plain numbers, whose bytes are their value.
 pub(crate) trait Plain: H5Type + Copy + Default {}
@@ -126,11 +126,11 @@ pub(crate) fn append_rows<T: Plain>(
         };
         let row0 = (first + k * CHUNK_ROWS) as u64;
         let offset = [row0, 0u64];
-        // HDF5's error stack is read at once, under the same lock: it says why (a full disk:
-        // `No space left on device`), which the message must carry.
-        let failed = hdf5::sync::sync(|| {
-            // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is
-            // valid for `data.len()` bytes; HDF5 calls are serialised by the library lock.
+        // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is valid
+        // for `data.len()` bytes; HDF5 calls are serialised by the library lock, under which
+        // the error stack of a failed call is read (it carries the system's reason, e.g. a
+        // full disk).
+        hdf5::sync::sync(|| {
             let status = unsafe {
                 H5Dwrite_chunk(
                     ds.id(),
@@ -141,19 +141,15 @@ pub(crate) fn append_rows<T: Plain>(
                     data.as_ptr().cast(),
                 )
             };
-            (status < 0).then(hdf5::Error::query)
-        });
-        if let Some(stack) = failed {
-            let what = format!("{}: could not write chunk at row {row0}", what());
-            return Err(match stack {
-                Ok(source) => IoError::Hdf5 {
-                    path: path.to_path_buf(),
-                    what,
-                    source,
-                },
-                Err(_) => invalid(path, what),
-            });
-        }
+            if status < 0 {
+                Err(hdf5::Error::query().unwrap_or_else(|e| e))
+            } else {
+                Ok(())
+            }
+        })
+        .ctx(path, || {
+            format!("{}: write the chunk at row {row0}", what())
+        })?;
     }
     Ok(())
 }

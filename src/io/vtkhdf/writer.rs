@@ -62,9 +62,10 @@ pub struct UnstructuredGridWriter {
     pending: CellBatch,
     /// Write out when `pending` holds this many points (or cells).
     buffer_points: usize,
-    /// A failed write-out could not be undone (a full disk): the file is not consistent and
-    /// is removed instead of renamed.
-    inconsistent: bool,
+    /// A write-out failed: what HDF5 holds on disk is not known to be consistent (a full disk
+    /// can fail a chunk after the datasets grew, and the rollback is best effort), so the file
+    /// is discarded at the end instead of renamed.
+    damaged: bool,
 }
 
 /// Default [`UnstructuredGridWriter::set_buffer_points`]: 65 536 points (a few MB of values).
@@ -100,7 +101,7 @@ impl UnstructuredGridWriter {
             n_points: 0,
             n_cells: 0,
             buffer_points: DEFAULT_BUFFER_POINTS,
-            inconsistent: false,
+            damaged: false,
         };
         w.flush_file()?;
         Ok(w)
@@ -247,9 +248,8 @@ impl UnstructuredGridWriter {
                 Ok(())
             }
             Err(e) => {
-                if !self.rollback() {
-                    self.inconsistent = true;
-                }
+                self.rollback();
+                self.damaged = true;
                 Err(e)
             }
         }
@@ -297,31 +297,30 @@ impl UnstructuredGridWriter {
         w(&ds.number_of_cells, nc)
     }
 
-    /// Shrink every dataset back to the committed counts and rewrite the counts; whether every
-    /// step succeeded.
-    fn rollback(&self) -> bool {
-        let Some(ds) = &self.ds else { return true };
+    /// Shrink every dataset back to the committed counts and rewrite the counts.
+    fn rollback(&self) {
+        let Some(ds) = &self.ds else { return };
         let (np, nc) = (self.n_points, self.n_cells);
-        let mut ok = resize_rows(&ds.points, np).is_ok();
-        ok &= resize_rows(&ds.connectivity, np).is_ok();
-        ok &= resize_rows(&ds.types, nc).is_ok();
-        ok &= resize_rows(&ds.offsets, nc + 1).is_ok();
+        let _ = resize_rows(&ds.points, np);
+        let _ = resize_rows(&ds.connectivity, np);
+        let _ = resize_rows(&ds.types, nc);
+        let _ = resize_rows(&ds.offsets, nc + 1);
         for d in &ds.point_arrays {
-            ok &= resize_rows(d, np).is_ok();
+            let _ = resize_rows(d, np);
         }
         for d in &ds.cell_arrays {
-            ok &= resize_rows(d, nc).is_ok();
+            let _ = resize_rows(d, nc);
         }
-        ok &= ds.number_of_points.write(&[np as i64]).is_ok();
-        ok &= ds.number_of_connectivity_ids.write(&[np as i64]).is_ok();
-        ok &= ds.number_of_cells.write(&[nc as i64]).is_ok();
-        ok & self.flush_file().is_ok()
+        let _ = ds.number_of_points.write(&[np as i64]);
+        let _ = ds.number_of_connectivity_ids.write(&[np as i64]);
+        let _ = ds.number_of_cells.write(&[nc as i64]);
+        let _ = self.flush_file();
     }
 
     /// Write out the buffered cells, mark the file complete (`complete = 1`), close it and
     /// rename it to the final name. Returns the final path. If the write-out fails, the file is
-    /// still closed and renamed, as a partial file (`complete = 0`) holding the cells written
-    /// before, and the write-out error is returned.
+    /// closed and removed (what HDF5 left on a failing disk is not known to be consistent) and
+    /// the write-out error is returned.
     pub fn finish(mut self) -> Result<PathBuf, IoError> {
         match self.flush() {
             Ok(()) => self.close_and_rename(true),
@@ -333,8 +332,8 @@ impl UnstructuredGridWriter {
     }
 
     /// Write out the buffered cells, then close the file with `complete = 0` (a valid file
-    /// with every cell appended) and rename it to the final name. This is also what dropping
-    /// an unfinished writer does.
+    /// with every cell appended) and rename it to the final name — unless a write-out failed,
+    /// then the file is removed. This is also what dropping an unfinished writer does.
     pub fn finish_partial(mut self) -> Result<PathBuf, IoError> {
         let flushed = self.flush();
         let renamed = self.close_and_rename(false);
@@ -347,14 +346,6 @@ impl UnstructuredGridWriter {
         let Some(file) = self.file.take() else {
             return Err(invalid(p, "writer already finished"));
         };
-        if self.inconsistent {
-            drop(file);
-            self.staged.discard();
-            return Err(invalid(
-                p,
-                "a failed write could not be undone, so the file is removed",
-            ));
-        }
         let mark = file
             .attr(COMPLETE)
             .and_then(|a| a.write_scalar(&u8::from(complete)));
@@ -363,6 +354,11 @@ impl UnstructuredGridWriter {
             // A file that could not be closed (a full disk) may not open: never leave it.
             self.staged.discard();
             return Err(e);
+        }
+        if self.damaged {
+            // Never leave a file whose write-out failed, even if it closed.
+            self.staged.discard();
+            return Err(invalid(p, "discarded: an earlier write to it failed"));
         }
         self.staged.commit()
     }
