@@ -532,11 +532,23 @@ fn a_rank_killed_by_a_signal_stops_the_job_with_valid_partial_files() {
         err.contains("rank 1") && err.contains("signal 9"),
         "the message names the rank and the signal: {err}"
     );
-    // Rank 0 closed the files with what was done: valid, incomplete, fates that add up.
-    let json: serde_json::Value = serde_json::from_slice(
-        &std::fs::read(out.join("summary.json")).unwrap_or_else(|e| panic!("{e}: {err}")),
-    )
-    .unwrap();
+    // Two outcomes, both documented in the README. Usually rank 0 closes the files with what
+    // was done: valid, incomplete, fates that add up. If rank 1 died while rank 0 was receiving
+    // a message from it, OpenMPI's shared-memory transport leaves rank 0 inside that transfer
+    // (`Read -1, expected …, errno = 3`) until mpirun kills it: the files are then the
+    // `<name>.tmp` of the last write-out, each a valid VTKHDF file with `complete = 0`.
+    if !out.join("summary.json").exists() {
+        assert!(err.contains("Read -1"), "no summary.json: {err}");
+        for f in ["trajectories.hdf", "impacts.hdf"] {
+            assert!(!out.join(f).exists(), "{f} under its final name");
+            let g = read_unstructured_grid(&out.join(format!("{f}.tmp")))
+                .unwrap_or_else(|e| panic!("{f}.tmp: {e}: {err}"));
+            assert_eq!(g.complete, Some(0), "{f}.tmp marked incomplete");
+        }
+        return;
+    }
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     let injected = json["particles"]["injected"].as_u64().unwrap();
     assert!(injected < 400_000, "stopped early: {injected}");
     assert_eq!(common::fates_total(&json), injected, "fates add up");
