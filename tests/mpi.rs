@@ -279,30 +279,34 @@ fn a_failing_rank_stops_every_rank_with_a_message_and_partial_files() {
     }
 }
 
-#[test]
-fn ctrl_c_on_mpirun_leaves_valid_partial_files_whose_fates_add_up() {
-    let dir = tempfile::tempdir().unwrap();
-    // S2 with 400 000 particles (about 35 s on 2 idle cores): interrupted after 1.5 s, long
-    // before it could finish.
+/// Start S2 with 400 000 particles (about 35 s on 2 idle cores, far from done when a test
+/// interrupts it) on `ranks` ranks of 1 thread, writing into `out`; returns once the run has
+/// started writing. mpirun sends its SIGTERM 1 s after a Ctrl-C (or a rank's death) and kills
+/// the ranks 1 s later by default; on a loaded machine closing the files may take longer, so
+/// the README's setting for large runs is used (3 s before the SIGTERM, 3 s more to close).
+fn start_long_run(dir: &Path, out: &Path, ranks: usize) -> std::process::Child {
     let text = common::shipped_text("cylinder").replace("count = 2000", "count = 400000");
-    let scene = scene_file(dir.path(), "long", &text);
-    let out = dir.path().join("out");
-    let mut c = command(Some(2), 1, &scene, &out);
-    // mpirun sends its SIGTERM 1 s after the Ctrl-C and kills the ranks 1 s later by default;
-    // on a loaded machine closing the files may take longer (the README gives this setting for
-    // large runs: 3 s before the SIGTERM, 3 s more to close the files).
+    let scene = scene_file(dir, "long", &text);
+    let mut c = command(Some(ranks), 1, &scene, out);
     c.env("OMPI_MCA_odls_base_sigkill_timeout", "3");
     let child = c
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until the run has started writing, then interrupt it as a terminal's Ctrl-C would.
     let started = std::time::Instant::now();
     while !out.join("trajectories.hdf.tmp").exists() {
         assert!(started.elapsed().as_secs() < 60, "the run never started");
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
+    child
+}
+
+#[test]
+fn ctrl_c_on_mpirun_leaves_valid_partial_files_whose_fates_add_up() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let child = start_long_run(dir.path(), &out, 2);
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
@@ -504,23 +508,8 @@ fn wait_bounded(mut child: std::process::Child, what: &str) -> Output {
 #[test]
 fn a_rank_killed_by_a_signal_stops_the_job_with_valid_partial_files() {
     let dir = tempfile::tempdir().unwrap();
-    // S2 with 400 000 particles: far from done when rank 1 is killed.
-    let text = common::shipped_text("cylinder").replace("count = 2000", "count = 400000");
-    let scene = scene_file(dir.path(), "long", &text);
     let out = dir.path().join("out");
-    let mut c = command(Some(3), 1, &scene, &out);
-    // Time for rank 0 to close its files after mpirun's SIGTERM (see the Ctrl-C test).
-    c.env("OMPI_MCA_odls_base_sigkill_timeout", "3");
-    let child = c
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let started = std::time::Instant::now();
-    while !out.join("trajectories.hdf.tmp").exists() {
-        assert!(started.elapsed().as_secs() < 60, "the run never started");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
+    let child = start_long_run(dir.path(), &out, 3);
     std::thread::sleep(std::time::Duration::from_millis(1000));
     let pid = rank_pid(child.id(), 1).expect("the process of rank 1");
     // SAFETY: kill(2) of a process this test started (through mpirun).

@@ -7,6 +7,9 @@ use ricochet::walls::{
 };
 use std::hint::black_box;
 
+mod common;
+use common::paths::{Quartic, box_sdf};
+
 /// Counts heap allocations made by the current thread (to check the hot path allocates nothing).
 struct CountingAlloc;
 
@@ -721,39 +724,6 @@ proptest! {
     }
 }
 
-/// A quartic path in θ (the degree of Dormand–Prince dense output): x = Σ c_k θ^k.
-struct Quartic {
-    c: [Vec2; 5],
-    duration: f64,
-}
-
-impl PathSegment for Quartic {
-    fn position(&self, th: f64) -> Point2 {
-        let c = &self.c;
-        Point2::from(c[0] + (c[1] + (c[2] + (c[3] + c[4] * th) * th) * th) * th)
-    }
-    fn velocity(&self, th: f64) -> Vec2 {
-        let c = &self.c;
-        (c[1] + (c[2] * 2.0 + (c[3] * 3.0 + c[4] * (4.0 * th)) * th) * th) / self.duration
-    }
-    fn duration(&self) -> f64 {
-        self.duration
-    }
-}
-
-/// Signed distance to a box of half-sizes (hx, hy) centred at `o`, turned by `a` (the textbook
-/// box SDF in the box frame).
-fn box_sdf(q: &Point2, o: &Point2, a: f64, hx: f64, hy: f64) -> f64 {
-    let (s, c) = a.sin_cos();
-    let w = q - o;
-    let (lx, ly) = (
-        (c * w.x + s * w.y).abs() - hx,
-        (-s * w.x + c * w.y).abs() - hy,
-    );
-    let out = Vec2::new(lx.max(0.0), ly.max(0.0)).norm();
-    out + lx.max(ly).min(0.0)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -777,6 +747,7 @@ proptest! {
             c: [Vec2::new(x0.0, x0.1), Vec2::new(c1.0, c1.1), Vec2::new(c2.0, c2.1),
                 Vec2::new(c3.0, c3.1), Vec2::new(c4.0, c4.1)],
             duration: 0.01,
+            direct: false,
         };
         let g = |th: f64| {
             let q = path.position(th);

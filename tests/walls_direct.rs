@@ -4,7 +4,10 @@
 
 use proptest::prelude::*;
 use ricochet::state::{Point2, Vec2};
-use ricochet::walls::{BodyDef, PathPolynomial, PathSegment, Shape, Walls};
+use ricochet::walls::{BodyDef, PathSegment, Shape, Walls};
+
+mod common;
+use common::paths::{Quartic, box_sdf};
 
 fn body(shape: Shape, x: f64, y: f64, rotation: f64) -> BodyDef {
     BodyDef {
@@ -18,46 +21,11 @@ fn p(x: f64, y: f64) -> Point2 {
     Point2::new(x, y)
 }
 
-/// A quartic path in θ that says it is one (so `first_contact` takes the direct search).
-struct Quartic {
-    c: [Vec2; 5],
-    duration: f64,
-}
-
-impl PathSegment for Quartic {
-    fn position(&self, th: f64) -> Point2 {
-        let c = &self.c;
-        Point2::from(c[0] + (c[1] + (c[2] + (c[3] + c[4] * th) * th) * th) * th)
-    }
-    fn velocity(&self, th: f64) -> Vec2 {
-        let c = &self.c;
-        (c[1] + (c[2] * 2.0 + (c[3] * 3.0 + c[4] * (4.0 * th)) * th) * th) / self.duration
-    }
-    fn duration(&self) -> f64 {
-        self.duration
-    }
-    fn polynomial(&self) -> Option<PathPolynomial> {
-        Some(PathPolynomial { c: self.c })
-    }
-}
-
 /// Distance from q to the segment [a, b].
 fn seg_dist(q: &Point2, a: &Point2, b: &Point2) -> f64 {
     let ab = b - a;
     let u = ((q - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
     (q - (a + ab * u)).norm()
-}
-
-/// Signed distance to a box of half-sizes (hx, hy) centred at `o`, turned by `a`.
-fn box_sdf(q: &Point2, o: &Point2, a: f64, hx: f64, hy: f64) -> f64 {
-    let (s, c) = a.sin_cos();
-    let w = q - o;
-    let (lx, ly) = (
-        (c * w.x + s * w.y).abs() - hx,
-        (-s * w.x + c * w.y).abs() - hy,
-    );
-    let out = Vec2::new(lx.max(0.0), ly.max(0.0)).norm();
-    out + lx.max(ly).min(0.0)
 }
 
 /// A scene with every hot feature: a circle, a turned box (solid polygon), an open polyline
@@ -129,6 +97,7 @@ fn quartic(x0: (f64, f64), c: [(f64, f64); 4]) -> Quartic {
             Vec2::new(c[3].0, c[3].1),
         ],
         duration: 0.01,
+        direct: true,
     }
 }
 
@@ -149,6 +118,7 @@ fn straight_descent_onto_a_polyline_face_hits_at_the_analytic_theta() {
     let path = Quartic {
         c: [Vec2::new(0.4, 3e-3), Vec2::new(0.0, -6e-3), z, z, z],
         duration: 1e-3,
+        direct: true,
     };
     let r = 1e-3;
     let tol = 1e-6 * r;
@@ -160,6 +130,7 @@ fn straight_descent_onto_a_polyline_face_hits_at_the_analytic_theta() {
     let away = Quartic {
         c: [Vec2::new(0.4, r), Vec2::new(0.0, 6e-3), z, z, z],
         duration: 1e-3,
+        direct: true,
     };
     assert_eq!(w.first_contact(&away, r, tol), None);
     let back = Quartic {
@@ -171,6 +142,7 @@ fn straight_descent_onto_a_polyline_face_hits_at_the_analytic_theta() {
             z,
         ],
         duration: 1e-3,
+        direct: true,
     };
     assert_eq!(w.first_contact(&back, r, tol), None);
     assert_eq!(w.first_contact_by_chords(&back, r, tol), None);

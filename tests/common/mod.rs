@@ -2,6 +2,7 @@
 //! least-squares order of convergence, and one particle tracked with a collector.
 // Each test crate uses some of these.
 #![allow(dead_code)]
+pub mod paths;
 
 use std::path::{Path, PathBuf};
 
