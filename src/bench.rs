@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use crate::impact::{ImpactModel, Material, batch};
 use crate::inject::Injector;
 use crate::record::collect::CollectSpec;
+use crate::record::summary::Summary;
 use crate::run::{self, RunError, RunOptions, ThreadsError, thread_pool};
 use crate::scene::Scene;
 use crate::state::Vec2;
@@ -32,6 +33,20 @@ pub struct Figure {
 }
 
 impl Figure {
+    /// The figure of a run of `scene` with `threads` threads that started at `started` and
+    /// ended now with `summary`.
+    fn of_run(scene: &str, threads: usize, started: Instant, summary: Summary) -> Self {
+        Figure {
+            scene: scene.to_string(),
+            threads,
+            wall_s: started.elapsed().as_secs_f64(),
+            impacts: summary.impacts.total,
+            steps: summary.steps,
+            particles: summary.particles.injected,
+            per_rank: summary.timing.per_rank,
+        }
+    }
+
     pub fn impacts_per_s(&self) -> f64 {
         self.impacts as f64 / self.wall_s.max(1e-12)
     }
@@ -71,15 +86,7 @@ pub fn run_world(world: &World, threads: usize, name: &str) -> Result<Figure, Ru
     };
     let started = Instant::now();
     let s = run::run(world, &opts, Vec::new(), &mut ())?;
-    Ok(Figure {
-        scene: name.to_string(),
-        threads,
-        wall_s: started.elapsed().as_secs_f64(),
-        impacts: s.impacts.total,
-        steps: s.steps,
-        particles: s.particles.injected,
-        per_rank: s.timing.per_rank,
-    })
+    Ok(Figure::of_run(name, threads, started, s))
 }
 
 /// A whole run of `scene` with `threads` threads and all of its output files (written into
@@ -92,15 +99,7 @@ pub fn run_scene_with_outputs(
     let started = Instant::now();
     let never = Arc::new(AtomicBool::new(false));
     let s = run::run_scene(scene, out_dir, threads, &mut (), never, None)?;
-    Ok(Figure {
-        scene: scene.name.clone(),
-        threads,
-        wall_s: started.elapsed().as_secs_f64(),
-        impacts: s.impacts.total,
-        steps: s.steps,
-        particles: s.particles.injected,
-        per_rank: s.timing.per_rank,
-    })
+    Ok(Figure::of_run(&scene.name, threads, started, s))
 }
 
 /// One impact of the S4 draw.

@@ -256,16 +256,16 @@ pub fn run_scene_in_chunks(
     let date = chrono::Utc::now().to_rfc3339();
     let world = World::build(scene)?;
     let mut collect = collect_spec(scene);
+    let options = move |collect| RunOptions {
+        threads,
+        interrupt,
+        chunk,
+        collect,
+        scene_name: scene.name.clone(),
+    };
     if !is_root() {
         // Another rank of an MPI job: it tracks, rank 0 writes.
-        let opts = RunOptions {
-            threads,
-            interrupt,
-            chunk,
-            collect,
-            scene_name: scene.name.clone(),
-        };
-        return run(&world, &opts, Vec::new(), progress);
+        return run(&world, &options(collect), Vec::new(), progress);
     }
     let recorders = match root_recorders(scene, &world, out_dir, plot, &mut collect) {
         Ok(r) => r,
@@ -276,14 +276,7 @@ pub fn run_scene_in_chunks(
             return Err(e);
         }
     };
-    let opts = RunOptions {
-        threads,
-        interrupt,
-        chunk,
-        collect,
-        scene_name: scene.name.clone(),
-    };
-    let mut summary = run(&world, &opts, recorders, progress)?;
+    let mut summary = run(&world, &options(collect), recorders, progress)?;
     let path = out_dir.join("summary.json");
     summary.date = Some(date);
     summary.command_line = Some(crate::io::Provenance::this_command_line());
