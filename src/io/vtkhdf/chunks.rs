@@ -37,7 +37,8 @@ fn bytes_of<T: Plain>(values: &[T]) -> &[u8] {
 }
 
 /// HDF5's shuffle filter: byte j of element i goes to `j·n + i` (n elements of `size` bytes).
-pub(crate) fn shuffle(bytes: &[u8], size: usize, out: &mut Vec<u8>) {
+#[cfg(test)]
+fn shuffle(bytes: &[u8], size: usize, out: &mut Vec<u8>) {
     out.clear();
     if size <= 1 || bytes.len() < 2 * size {
         out.extend_from_slice(bytes);
@@ -45,21 +46,78 @@ pub(crate) fn shuffle(bytes: &[u8], size: usize, out: &mut Vec<u8>) {
     }
     let n = bytes.len() / size;
     out.resize(bytes.len(), 0);
-    for j in 0..size {
-        let dst = &mut out[j * n..(j + 1) * n];
-        for (i, d) in dst.iter_mut().enumerate() {
-            *d = bytes[i * size + j];
-        }
-    }
+    shuffle_padded(&bytes[..n * size], size, n, &mut out[..n * size]);
     // Bytes past whole elements stay in place (there are none for whole rows).
     out[n * size..].copy_from_slice(&bytes[n * size..]);
+}
+
+/// [`shuffle`] of `real` (whole elements of `size` bytes) followed by zero elements up to
+/// `total` elements, into `out` (`total · size` bytes): byte j of element i goes to
+/// `j·total + i`, and every byte past the real elements of each plane is set to zero.
+fn shuffle_padded(real: &[u8], size: usize, total: usize, out: &mut [u8]) {
+    debug_assert_eq!(out.len(), total * size);
+    let n = real.len() / size;
+    debug_assert!(n <= total && n * size == real.len());
+    match size {
+        2 => gather::<2>(real, total, out),
+        4 => gather::<4>(real, total, out),
+        8 => gather::<8>(real, total, out),
+        _ => {
+            for (j, plane) in out.chunks_exact_mut(total).enumerate() {
+                for (d, e) in plane.iter_mut().zip(real.chunks_exact(size)) {
+                    *d = e[j];
+                }
+            }
+        }
+    }
+    for plane in out.chunks_exact_mut(total) {
+        plane[n..].fill(0);
+    }
+}
+
+/// The gather of [`shuffle_padded`] for `S`-byte elements, eight elements at a time (the
+/// fixed sizes let the compiler drop the bounds checks and keep the bytes in registers).
+fn gather<const S: usize>(real: &[u8], total: usize, out: &mut [u8]) {
+    let n = real.len() / S;
+    let blocks = real.chunks_exact(8 * S);
+    let rest = blocks.remainder();
+    for (b, block) in blocks.enumerate() {
+        let mut planes = [[0u8; 8]; S];
+        for (i, e) in block.chunks_exact(S).enumerate() {
+            for j in 0..S {
+                planes[j][i] = e[j];
+            }
+        }
+        for (j, p) in planes.iter().enumerate() {
+            out[j * total + 8 * b..j * total + 8 * b + 8].copy_from_slice(p);
+        }
+    }
+    let done = n - rest.len() / S;
+    for (i, e) in rest.chunks_exact(S).enumerate() {
+        for j in 0..S {
+            out[j * total + done + i] = e[j];
+        }
+    }
+}
+
+thread_local! {
+    /// Per thread: the deflate state (reset between chunks, so each chunk is one stream as
+    /// from a new state) and the buffer chunks are shuffled into.
+    static SCRATCH: std::cell::RefCell<Option<(u32, flate2::Compress, Vec<u8>)>> =
+        const { std::cell::RefCell::new(None) };
 }
 
 /// A zlib stream (RFC 1950, what HDF5's deflate filter stores) of `input` at `level`, or
 /// `None` if it would not be shorter than the input (the chunk is then stored unfiltered by
 /// deflate, as HDF5's optional deflate does).
-pub(crate) fn deflate(input: &[u8], level: u32) -> Option<Vec<u8>> {
+#[cfg(test)]
+fn deflate(input: &[u8], level: u32) -> Option<Vec<u8>> {
     let mut c = flate2::Compress::new(flate2::Compression::new(level), true);
+    deflate_with(&mut c, input)
+}
+
+/// [`deflate`] with the state `c` (fresh or reset: the stream does not depend on which).
+fn deflate_with(c: &mut flate2::Compress, input: &[u8]) -> Option<Vec<u8>> {
     let mut out = Vec::with_capacity(input.len());
     match c.compress_vec(input, &mut out, flate2::FlushCompress::Finish) {
         Ok(flate2::Status::StreamEnd) => Some(out),
@@ -76,93 +134,146 @@ pub(crate) fn filtered(ds: &Dataset) -> bool {
     )
 }
 
+/// The rows of a growing dataset's partly filled last chunk as last written, kept by the
+/// writer so that the next append does not read them back from the file (and inflate them).
+#[derive(Debug, Default)]
+pub(crate) struct Tail {
+    /// First row of the chunk held, and its rows' bytes; `None`: not known (read back).
+    rows: Option<(usize, Vec<u8>)>,
+}
+
+impl Tail {
+    /// The bytes of rows `first..old` if this tail holds exactly them; the tail is left
+    /// unknown.
+    fn take(&mut self, first: usize, old: usize, row_bytes: usize) -> Option<Vec<u8>> {
+        match self.rows.take() {
+            Some((start, b)) if start == first && b.len() == (old - first) * row_bytes => Some(b),
+            _ => None,
+        }
+    }
+}
+
 /// Grow `ds` (chunked by [`CHUNK_ROWS`] rows, shuffle + deflate) from `old` to `old + n`
-/// rows holding `values` (n × `components`, flat), chunk by chunk.
+/// rows holding `values` (n × `components`, flat), chunk by chunk. The rows already in the
+/// first chunk touched come from `tail` if it holds them, else they are read back; `tail`
+/// then holds the rows of the new last chunk if it is partly filled (unknown if this fails).
 pub(crate) fn append_rows<T: Plain>(
     ds: &Dataset,
     old: usize,
     values: &[T],
     components: usize,
     path: &Path,
+    tail: &mut Tail,
 ) -> Result<(), IoError> {
     let n = values.len() / components;
     let what = || format!("append {n} rows to {}", ds.name());
+    let size = std::mem::size_of::<T>();
+    let row_bytes = size * components;
     let first = old / CHUNK_ROWS * CHUNK_ROWS;
-    // Rows already in the first chunk touched: read back, written again with the new ones.
-    let mut rows: Vec<T> = if first < old {
-        let back = if components == 1 {
-            ds.read_slice::<T, _, IxDyn>(s![first..old])
-        } else {
-            ds.read_slice::<T, _, IxDyn>(s![first..old, ..])
-        };
-        back.ctx(path, what)?.iter().copied().collect()
+    let kept = tail.take(first, old, row_bytes);
+    // Rows already in the first chunk touched: written again with the new ones.
+    let joined: Vec<u8>;
+    let rows: &[u8] = if first == old {
+        bytes_of(values)
     } else {
-        Vec::new()
+        let mut back = match kept {
+            Some(b) => b,
+            None => {
+                let back = if components == 1 {
+                    ds.read_slice::<T, _, IxDyn>(s![first..old])
+                } else {
+                    ds.read_slice::<T, _, IxDyn>(s![first..old, ..])
+                };
+                let back: Vec<T> = back.ctx(path, what)?.iter().copied().collect();
+                bytes_of(&back).to_vec()
+            }
+        };
+        back.extend_from_slice(bytes_of(values));
+        joined = back;
+        &joined
     };
-    rows.extend_from_slice(values);
     if components == 1 {
         ds.resize(old + n).ctx(path, what)?;
     } else {
         ds.resize((old + n, components)).ctx(path, what)?;
     }
-    let size = std::mem::size_of::<T>();
-    let per_chunk = CHUNK_ROWS * components;
+    let chunk_bytes = CHUNK_ROWS * row_bytes;
     // The chunks are filtered in parallel (rayon's global pool, not the trackers'), then
     // handed to HDF5 one by one in order.
     let filtered: Vec<(u32, Vec<u8>)> = rows
-        .par_chunks(per_chunk)
-        .map(|piece| filter_chunk(piece, per_chunk, size))
+        .par_chunks(chunk_bytes)
+        .map(|piece| filter_chunk(piece, CHUNK_ROWS * components, size))
         .collect();
     for (k, (mask, data)) in filtered.iter().enumerate() {
         let row0 = (first + k * CHUNK_ROWS) as u64;
-        let offset = [row0, 0u64];
-        // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is valid
-        // for `data.len()` bytes; HDF5 calls are serialised by the library lock, under which
-        // the error stack of a failed call is read (it carries the system's reason, e.g. a
-        // full disk).
-        hdf5::sync::sync(|| {
-            let status = unsafe {
-                H5Dwrite_chunk(
-                    ds.id(),
-                    H5P_DEFAULT,
-                    *mask,
-                    offset.as_ptr(),
-                    data.len(),
-                    data.as_ptr().cast(),
-                )
-            };
-            if status < 0 {
-                Err(hdf5::Error::query().unwrap_or_else(|e| e))
-            } else {
-                Ok(())
-            }
-        })
-        .ctx(path, || {
+        write_chunk(ds, row0, *mask, data).ctx(path, || {
             format!("{}: write the chunk at row {row0}", what())
         })?;
     }
+    let end = old + n;
+    let last = end / CHUNK_ROWS * CHUNK_ROWS;
+    tail.rows = Some((last, rows[(last - first) * row_bytes..].to_vec()));
     Ok(())
 }
 
-/// One chunk's rows (`piece`, at most `per_chunk` values of `size` bytes; a short last chunk
-/// is padded with zeros) shuffled and deflated: the filter mask (bit i set = filter i of the
-/// pipeline skipped: 0 shuffle, 1 deflate) and the bytes to store.
-fn filter_chunk<T: Plain>(piece: &[T], per_chunk: usize, size: usize) -> (u32, Vec<u8>) {
-    let padded;
-    let whole = if piece.len() == per_chunk {
-        piece
-    } else {
-        let mut p = piece.to_vec();
-        p.resize(per_chunk, T::default());
-        padded = p;
-        &padded
-    };
-    let mut shuffled = Vec::with_capacity(per_chunk * size);
-    shuffle(bytes_of(whole), size, &mut shuffled);
-    match deflate(&shuffled, u32::from(DEFLATE_LEVEL)) {
-        Some(z) => (0, z),
-        None => (1 << 1, shuffled),
-    }
+/// Hand one filtered chunk (`mask`, `data`) at row `row0` of `ds` to HDF5.
+fn write_chunk(ds: &Dataset, row0: u64, mask: u32, data: &[u8]) -> hdf5::Result<()> {
+    let offset = [row0, 0u64];
+    // SAFETY: `offset` has the dataset's rank (1 or 2) entries at least; `data` is valid
+    // for `data.len()` bytes; HDF5 calls are serialised by the library lock, under which
+    // the error stack of a failed call is read (it carries the system's reason, e.g. a
+    // full disk).
+    hdf5::sync::sync(|| {
+        let status = unsafe {
+            H5Dwrite_chunk(
+                ds.id(),
+                H5P_DEFAULT,
+                mask,
+                offset.as_ptr(),
+                data.len(),
+                data.as_ptr().cast(),
+            )
+        };
+        if status < 0 {
+            Err(hdf5::Error::query().unwrap_or_else(|e| e))
+        } else {
+            Ok(())
+        }
+    })
+}
+
+/// One chunk's rows (`piece`: the bytes of at most `per_chunk` values of `size` bytes; a
+/// short last chunk is padded with zeros) shuffled and deflated: the filter mask (bit i set =
+/// filter i of the pipeline skipped: 0 shuffle, 1 deflate) and the bytes to store. Only the
+/// real values are gathered; the padding's planes are zero-filled. The deflate state and the
+/// shuffle buffer are kept per thread.
+fn filter_chunk(piece: &[u8], per_chunk: usize, size: usize) -> (u32, Vec<u8>) {
+    let level = u32::from(DEFLATE_LEVEL);
+    SCRATCH.with_borrow_mut(|scratch| {
+        let (lvl, c, buf) = match scratch {
+            Some((l, c, _)) if *l == level => {
+                c.reset();
+                scratch.as_mut().expect("just matched")
+            }
+            _ => scratch.insert((
+                level,
+                flate2::Compress::new(flate2::Compression::new(level), true),
+                Vec::new(),
+            )),
+        };
+        debug_assert_eq!(*lvl, level);
+        buf.resize(per_chunk * size, 0);
+        if size <= 1 {
+            buf[..piece.len()].copy_from_slice(piece);
+            buf[piece.len()..].fill(0);
+        } else {
+            shuffle_padded(piece, size, per_chunk, buf);
+        }
+        match deflate_with(c, buf) {
+            Some(z) => (0, z),
+            None => (1 << 1, buf.clone()),
+        }
+    })
 }
 
 #[cfg(test)]
@@ -186,6 +297,41 @@ mod tests {
         assert_eq!(out, bytes);
         shuffle(&bytes[..4], 4, &mut out);
         assert_eq!(out, &bytes[..4]);
+    }
+
+    #[test]
+    fn the_padded_shuffle_is_the_shuffle_of_the_values_followed_by_zeros() {
+        // Element counts below, at and past a block of 8, sizes with and without a fast path.
+        for size in [2usize, 3, 4, 8] {
+            for (n, total) in [
+                (0usize, 16usize),
+                (1, 16),
+                (7, 16),
+                (8, 16),
+                (13, 32),
+                (32, 32),
+            ] {
+                let real: Vec<u8> = (0..n * size).map(|i| (i * 37 + 11) as u8 | 1).collect();
+                let mut padded = real.clone();
+                padded.resize(total * size, 0);
+                let mut want = Vec::new();
+                shuffle(&padded, size, &mut want);
+                // A reused buffer holds old bytes: the padding must be written, not assumed.
+                let mut out = vec![0xAAu8; total * size];
+                shuffle_padded(&real, size, total, &mut out);
+                assert_eq!(out, want, "size {size}, {n} of {total} elements");
+            }
+        }
+    }
+
+    #[test]
+    fn a_reset_deflate_state_gives_the_stream_of_a_new_one() {
+        let a: Vec<u8> = (0..20_000u32).map(|i| (i % 251) as u8).collect();
+        let b: Vec<u8> = (0..30_000u32).map(|i| (i * i % 13) as u8).collect();
+        let mut c = flate2::Compress::new(flate2::Compression::new(1), true);
+        deflate_with(&mut c, &a).unwrap();
+        c.reset();
+        assert_eq!(deflate_with(&mut c, &b), deflate(&b, 1));
     }
 
     #[test]

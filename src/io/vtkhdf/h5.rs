@@ -8,7 +8,7 @@ use hdf5::{Dataset, File, Group, H5Type};
 use ndarray::{ArrayView2, s};
 
 use super::batch::ArrayData;
-use super::chunks::Plain;
+use super::chunks::{Plain, Tail};
 use super::schema::{ArraySpec, CHUNK_ROWS, DEFLATE_LEVEL, ScalarType, VtkType};
 use crate::io::atomic::StagedFile;
 use crate::io::error::{Hdf5Context, invalid, io_err};
@@ -128,20 +128,22 @@ pub(crate) fn create_resizable_as(
 }
 
 /// Grow `ds` from `old` to `old + n` rows and write `values` (n × components, flat) there
-/// (a shuffle + deflate dataset chunk by chunk, [`super::chunks::append_rows`]).
+/// (a shuffle + deflate dataset chunk by chunk, [`super::chunks::append_rows`], whose partly
+/// filled last chunk `tail` keeps between calls).
 pub(crate) fn append_rows<T: Plain>(
     ds: &Dataset,
     old: usize,
     values: &[T],
     components: usize,
     path: &Path,
+    tail: &mut Tail,
 ) -> Result<(), IoError> {
     let n = values.len() / components;
     if n == 0 {
         return Ok(());
     }
     if super::chunks::filtered(ds) {
-        return super::chunks::append_rows(ds, old, values, components, path);
+        return super::chunks::append_rows(ds, old, values, components, path, tail);
     }
     let what = || format!("append {n} rows to {}", ds.name());
     if components == 1 {
@@ -162,12 +164,13 @@ pub(crate) fn append_column(
     col: &ArrayData,
     components: usize,
     path: &Path,
+    tail: &mut Tail,
 ) -> Result<(), IoError> {
     match col {
-        ArrayData::F64(v) => append_rows(ds, old, v, components, path),
-        ArrayData::I64(v) => append_rows(ds, old, v, components, path),
-        ArrayData::I32(v) => append_rows(ds, old, v, components, path),
-        ArrayData::U8(v) => append_rows(ds, old, v, components, path),
+        ArrayData::F64(v) => append_rows(ds, old, v, components, path, tail),
+        ArrayData::I64(v) => append_rows(ds, old, v, components, path, tail),
+        ArrayData::I32(v) => append_rows(ds, old, v, components, path, tail),
+        ArrayData::U8(v) => append_rows(ds, old, v, components, path, tail),
     }
 }
 

@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 use hdf5::File;
 
 use super::batch::ArrayData;
+use super::chunks::Tail;
 use super::h5::{
     append_column, append_rows, create_file, create_resizable, create_resizable_as, create_root,
     write_provenance,
@@ -228,18 +229,20 @@ fn write_contents(
             .ctx(p, || format!("create dataset /VTKHDF/{name}"))?;
     }
     let points = create_resizable::<f64>(&root, "Points", 3, p)?;
+    let mut tail = Tail::default();
     let block = rows_per_block(s.nx + 1);
     for j0 in (0..=s.ny).step_by(block) {
         let rows = j0..(j0 + block).min(s.ny + 1);
         let flat: Vec<f64> = rows
             .flat_map(|j| (0..=s.nx).flat_map(move |i| s.node(i, j)))
             .collect();
-        append_rows(&points, j0 * (s.nx + 1), &flat, 3, p)?;
+        append_rows(&points, j0 * (s.nx + 1), &flat, 3, p, &mut tail)?;
     }
     let types = create_resizable::<u8>(&root, "Types", 1, p)?;
     let offsets = create_resizable::<i64>(&root, "Offsets", 1, p)?;
     let connectivity = create_resizable::<i64>(&root, "Connectivity", 1, p)?;
-    append_rows(&offsets, 0, &[0i64], 1, p)?;
+    let mut tails: [Tail; 3] = Default::default();
+    append_rows(&offsets, 0, &[0i64], 1, p, &mut tails[2])?;
     let block = rows_per_block(s.nx);
     for j0 in (0..s.ny).step_by(block) {
         let rows = j0..(j0 + block).min(s.ny);
@@ -248,10 +251,10 @@ fn write_contents(
         let conn: Vec<i64> = rows
             .flat_map(|j| (0..s.nx).flat_map(move |i| s.corners(i, j)))
             .collect();
-        append_rows(&connectivity, 4 * c0, &conn, 1, p)?;
-        append_rows(&types, c0, &vec![VTK_QUAD; cells], 1, p)?;
+        append_rows(&connectivity, 4 * c0, &conn, 1, p, &mut tails[0])?;
+        append_rows(&types, c0, &vec![VTK_QUAD; cells], 1, p, &mut tails[1])?;
         let off: Vec<i64> = (c0 + 1..=c0 + cells).map(|c| 4 * c as i64).collect();
-        append_rows(&offsets, c0 + 1, &off, 1, p)?;
+        append_rows(&offsets, c0 + 1, &off, 1, p, &mut tails[2])?;
     }
     let cd = root.group("CellData").ctx(p, || "open CellData".into())?;
     for a in arrays {
@@ -262,11 +265,11 @@ fn write_contents(
         };
         let ds = create_resizable_as(&cd, &spec, p)?;
         if a.scalar == ScalarType::F64 {
-            append_rows(&ds, 0, a.values, a.components, p)?;
+            append_rows(&ds, 0, a.values, a.components, p, &mut Tail::default())?;
         } else {
             let mut col = ArrayData::empty(a.scalar);
             col.extend_f64(a.values);
-            append_column(&ds, 0, &col, a.components, p)?;
+            append_column(&ds, 0, &col, a.components, p, &mut Tail::default())?;
         }
     }
     file.new_attr::<u8>()

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use hdf5::{Dataset, File};
 
 use super::batch::CellBatch;
+use super::chunks::Tail;
 use super::h5::{
     append_column, append_rows, create_file, create_resizable, create_resizable_as, create_root,
     resize_rows, write_provenance,
@@ -27,6 +28,9 @@ struct UgDatasets {
     connectivity: Dataset,
     point_arrays: Vec<Dataset>,
     cell_arrays: Vec<Dataset>,
+    /// The partly filled last chunk of each growing dataset as last written: points,
+    /// connectivity, types, offsets, then the point arrays and the cell arrays.
+    tails: Vec<Tail>,
 }
 
 /// Streaming writer of a VTKHDF 1.0 `UnstructuredGrid` file (one partition).
@@ -132,7 +136,10 @@ impl UnstructuredGridWriter {
         let points = create_resizable::<f64>(&root, "Points", 3, p)?;
         let types = create_resizable::<u8>(&root, "Types", 1, p)?;
         let offsets = create_resizable::<i64>(&root, "Offsets", 1, p)?;
-        append_rows(&offsets, 0, &[0i64], 1, p)?;
+        let mut tails: Vec<Tail> = (0..4 + layout.point_arrays.len() + layout.cell_arrays.len())
+            .map(|_| Tail::default())
+            .collect();
+        append_rows(&offsets, 0, &[0i64], 1, p, &mut tails[3])?;
         let connectivity = create_resizable::<i64>(&root, "Connectivity", 1, p)?;
         let pd = root.group("PointData").ctx(p, || "open PointData".into())?;
         let cd = root.group("CellData").ctx(p, || "open CellData".into())?;
@@ -156,6 +163,7 @@ impl UnstructuredGridWriter {
             connectivity,
             point_arrays,
             cell_arrays,
+            tails,
         })
     }
 
@@ -238,7 +246,16 @@ impl UnstructuredGridWriter {
         if self.pending.is_empty() {
             return Ok(());
         }
-        let res = self.write_batch(&self.pending);
+        let res = match self.ds.as_mut() {
+            Some(ds) => write_batch(
+                ds,
+                &self.layout,
+                &self.pending,
+                (self.n_points, self.n_cells),
+                self.staged.temp_path(),
+            ),
+            None => Err(invalid(self.staged.temp_path(), "writer already finished")),
+        };
         let (np, nc) = (self.pending.n_points(), self.pending.n_cells());
         self.pending.clear();
         match res.and_then(|()| self.flush_file()) {
@@ -253,48 +270,6 @@ impl UnstructuredGridWriter {
                 Err(e)
             }
         }
-    }
-
-    fn write_batch(&self, b: &CellBatch) -> Result<(), IoError> {
-        let p = self.staged.temp_path();
-        let ds = self
-            .ds
-            .as_ref()
-            .ok_or_else(|| invalid(p, "writer already finished"))?;
-        let (np0, nc0) = (self.n_points, self.n_cells);
-        let flat: Vec<f64> = b.points.iter().flat_map(|q| [q.x, q.y, 0.0]).collect();
-        append_rows(&ds.points, np0, &flat, 3, p)?;
-        let conn: Vec<i64> = (np0..np0 + b.n_points()).map(|i| i as i64).collect();
-        append_rows(&ds.connectivity, np0, &conn, 1, p)?;
-        let types: Vec<u8> = b.cell_types.iter().map(|t| t.code()).collect();
-        append_rows(&ds.types, nc0, &types, 1, p)?;
-        let offsets: Vec<i64> = b
-            .cell_sizes
-            .iter()
-            .scan(np0, |end, &n| {
-                *end += n;
-                Some(*end as i64)
-            })
-            .collect();
-        // Offsets has n_cells + 1 rows (the leading 0).
-        append_rows(&ds.offsets, nc0 + 1, &offsets, 1, p)?;
-        let l = &self.layout;
-        let groups = [
-            (&l.point_arrays, &b.point_data, &ds.point_arrays, np0),
-            (&l.cell_arrays, &b.cell_data, &ds.cell_arrays, nc0),
-        ];
-        for (specs, cols, datasets, old) in groups {
-            for ((spec, col), d) in specs.iter().zip(cols).zip(datasets) {
-                append_column(d, old, col, spec.components, p)?;
-            }
-        }
-        // Counts last: until they are written, readers see the previous consistent state.
-        let np = (np0 + b.n_points()) as i64;
-        let nc = (nc0 + b.n_cells()) as i64;
-        let w = |d: &Dataset, v: i64| d.write(&[v]).ctx(p, || format!("write {}", d.name()));
-        w(&ds.number_of_points, np)?;
-        w(&ds.number_of_connectivity_ids, np)?;
-        w(&ds.number_of_cells, nc)
     }
 
     /// Shrink every dataset back to the committed counts and rewrite the counts.
@@ -375,6 +350,51 @@ impl Drop for UnstructuredGridWriter {
             }
         }
     }
+}
+
+/// Write the cells of `b` after the `(np0, nc0)` points and cells already in `ds`: grow
+/// every dataset, then the counts.
+fn write_batch(
+    ds: &mut UgDatasets,
+    l: &GridLayout,
+    b: &CellBatch,
+    (np0, nc0): (usize, usize),
+    p: &Path,
+) -> Result<(), IoError> {
+    let t = &mut ds.tails;
+    let flat: Vec<f64> = b.points.iter().flat_map(|q| [q.x, q.y, 0.0]).collect();
+    append_rows(&ds.points, np0, &flat, 3, p, &mut t[0])?;
+    let conn: Vec<i64> = (np0..np0 + b.n_points()).map(|i| i as i64).collect();
+    append_rows(&ds.connectivity, np0, &conn, 1, p, &mut t[1])?;
+    let types: Vec<u8> = b.cell_types.iter().map(|t| t.code()).collect();
+    append_rows(&ds.types, nc0, &types, 1, p, &mut t[2])?;
+    let offsets: Vec<i64> = b
+        .cell_sizes
+        .iter()
+        .scan(np0, |end, &n| {
+            *end += n;
+            Some(*end as i64)
+        })
+        .collect();
+    // Offsets has n_cells + 1 rows (the leading 0).
+    append_rows(&ds.offsets, nc0 + 1, &offsets, 1, p, &mut t[3])?;
+    let (tp, tc) = t[4..].split_at_mut(l.point_arrays.len());
+    let groups = [
+        (&l.point_arrays, &b.point_data, &ds.point_arrays, np0, tp),
+        (&l.cell_arrays, &b.cell_data, &ds.cell_arrays, nc0, tc),
+    ];
+    for (specs, cols, datasets, old, tails) in groups {
+        for (((spec, col), d), tail) in specs.iter().zip(cols).zip(datasets).zip(tails) {
+            append_column(d, old, col, spec.components, p, tail)?;
+        }
+    }
+    // Counts last: until they are written, readers see the previous consistent state.
+    let np = (np0 + b.n_points()) as i64;
+    let nc = (nc0 + b.n_cells()) as i64;
+    let w = |d: &Dataset, v: i64| d.write(&[v]).ctx(p, || format!("write {}", d.name()));
+    w(&ds.number_of_points, np)?;
+    w(&ds.number_of_connectivity_ids, np)?;
+    w(&ds.number_of_cells, nc)
 }
 
 /// Write a whole unstructured grid in one call (create, append `batch`, finish).
