@@ -379,7 +379,7 @@ impl Collector {
         a: &[f64; 4],
         b: &[f64; 4],
     ) {
-        const BLOCK: usize = 32;
+        const BLOCK: usize = 8;
         let cells = &walk.cells;
         let mut pts = [[0.0f64; 4]; BLOCK + 1];
         let mut start = [(0.0f64, 0.0f64); BLOCK];

@@ -3,11 +3,15 @@
 //! files are unchanged in kind and any HDF5 reader inflates them with its own zlib — only the
 //! deflate is `zlib-rs` instead of the zlib the HDF5 library was built with. On the chunks of
 //! S2's trajectory file, `zlib-rs` at level 1 took about a third of the time of zlib's level 1
-//! for about a fifth more bytes, at level 2 about half the time for the same bytes.
+//! for about a fifth more bytes, at level 2 about half the time for the same bytes. Within a
+//! chunk's stream, the shuffled planes that look like noise (the low bytes of most floats) are
+//! stored instead of deflated ([`deflate_planes`]): deflate's fixed codes would only lengthen
+//! them, at tens of instructions a byte.
 //!
 //! A write-out that ends inside a chunk writes that chunk padded (the padding lies past the
-//! dataset's extent and is never read); the next write-out reads its rows back and writes the
-//! chunk again with the new rows. The data a reader sees are those given, row for row.
+//! dataset's extent and is never read); the next write-out writes the chunk again with the
+//! new rows, taking the rows already there from the writer's [`Tail`] (or reading them back).
+//! The data a reader sees are those given, row for row.
 
 use std::path::Path;
 
@@ -101,8 +105,8 @@ fn gather<const S: usize>(real: &[u8], total: usize, out: &mut [u8]) {
 }
 
 thread_local! {
-    /// Per thread: the deflate state (reset between chunks, so each chunk is one stream as
-    /// from a new state) and the buffer chunks are shuffled into.
+    /// Per thread: the deflate state's level, the state (reset between chunks, so each chunk
+    /// is one stream as from a new state) and the buffer chunks are shuffled into.
     static SCRATCH: std::cell::RefCell<Option<(u32, flate2::Compress, Vec<u8>)>> =
         const { std::cell::RefCell::new(None) };
 }
@@ -117,6 +121,7 @@ fn deflate(input: &[u8], level: u32) -> Option<Vec<u8>> {
 }
 
 /// [`deflate`] with the state `c` (fresh or reset: the stream does not depend on which).
+#[cfg(test)]
 fn deflate_with(c: &mut flate2::Compress, input: &[u8]) -> Option<Vec<u8>> {
     let mut out = Vec::with_capacity(input.len());
     match c.compress_vec(input, &mut out, flate2::FlushCompress::Finish) {
@@ -248,20 +253,19 @@ fn write_chunk(ds: &Dataset, row0: u64, mask: u32, data: &[u8]) -> hdf5::Result<
 /// real values are gathered; the padding's planes are zero-filled. The deflate state and the
 /// shuffle buffer are kept per thread.
 fn filter_chunk(piece: &[u8], per_chunk: usize, size: usize) -> (u32, Vec<u8>) {
-    let level = u32::from(DEFLATE_LEVEL);
     SCRATCH.with_borrow_mut(|scratch| {
-        let (lvl, c, buf) = match scratch {
-            Some((l, c, _)) if *l == level => {
+        let (level, c, buf) = match scratch {
+            Some((l, c, b)) => {
                 c.reset();
-                scratch.as_mut().expect("just matched")
+                (l, c, b)
             }
-            _ => scratch.insert((
-                level,
-                flate2::Compress::new(flate2::Compression::new(level), true),
-                Vec::new(),
-            )),
+            None => {
+                let level = u32::from(DEFLATE_LEVEL);
+                let c = flate2::Compress::new(flate2::Compression::new(level), true);
+                let (l, c, b) = scratch.insert((level, c, Vec::new()));
+                (l, c, b)
+            }
         };
-        debug_assert_eq!(*lvl, level);
         buf.resize(per_chunk * size, 0);
         if size <= 1 {
             buf[..piece.len()].copy_from_slice(piece);
@@ -269,11 +273,92 @@ fn filter_chunk(piece: &[u8], per_chunk: usize, size: usize) -> (u32, Vec<u8>) {
         } else {
             shuffle_padded(piece, size, per_chunk, buf);
         }
-        match deflate_with(c, buf) {
+        let real = piece.len() / size.max(1);
+        match deflate_planes(c, level, buf, per_chunk, real) {
             Some(z) => (0, z),
             None => (1 << 1, buf.clone()),
         }
     })
+}
+
+/// The zlib stream of a shuffled chunk `buf` (planes of `total` bytes, the first `real` of
+/// each from values, the rest zero padding), made with the state `c` (fresh or reset; its
+/// level is `*level` and is left in it): each plane's values at [`DEFLATE_LEVEL`], or stored
+/// (level 0) where they look like noise ([`looks_like_noise`]: the low bytes of most floats,
+/// which deflate's fixed codes would only lengthen, at a cost of tens of instructions a
+/// byte), and the padding at [`DEFLATE_LEVEL`]. `None` if the stream would not be shorter
+/// than `buf` (the chunk is then stored unfiltered by deflate).
+fn deflate_planes(
+    c: &mut flate2::Compress,
+    level: &mut u32,
+    buf: &[u8],
+    total: usize,
+    real: usize,
+) -> Option<Vec<u8>> {
+    use flate2::{Compression, FlushCompress, Status};
+    let mut out = Vec::with_capacity(buf.len());
+    let mut feed = |seg: &[u8], lvl: u32, out: &mut Vec<u8>| -> Option<()> {
+        if seg.is_empty() {
+            return Some(());
+        }
+        if lvl != *level {
+            // A level changes between blocks: flush what came before (nothing at the start).
+            if c.total_in() > 0 {
+                c.compress_vec(&[], out, FlushCompress::Partial).ok()?;
+            }
+            c.set_level(Compression::new(lvl)).ok()?;
+            *level = lvl;
+        }
+        let before = c.total_in();
+        c.compress_vec(seg, out, FlushCompress::None).ok()?;
+        // All taken unless the output is full (the stream would not be shorter).
+        (c.total_in() - before == seg.len() as u64).then_some(())
+    };
+    let deflate_level = u32::from(DEFLATE_LEVEL);
+    for plane in buf.chunks_exact(total) {
+        let (values, padding) = plane.split_at(real);
+        let lvl = if looks_like_noise(values) {
+            0
+        } else {
+            deflate_level
+        };
+        feed(values, lvl, &mut out)?;
+        feed(padding, deflate_level, &mut out)?;
+    }
+    match c.compress_vec(&[], &mut out, FlushCompress::Finish) {
+        Ok(Status::StreamEnd) => Some(out),
+        _ => None,
+    }
+}
+
+/// Whether deflate would find nothing in `bytes`: both the bytes and their differences
+/// from the previous byte have an entropy above 7.5 bits (of 8), estimated from up to 4096
+/// evenly spaced of them. The differences catch counters (a sequence 0, 1, 2, … has
+/// uniform bytes but repeats, and deflates to almost nothing). Runs shorter than 1024 bytes
+/// are never called noise.
+fn looks_like_noise(bytes: &[u8]) -> bool {
+    if bytes.len() < 1024 {
+        return false;
+    }
+    let stride = (bytes.len() / 4096).max(1);
+    let mut values = [0u32; 256];
+    let mut steps = [0u32; 256];
+    let mut n = 0u32;
+    for i in (1..bytes.len()).step_by(stride) {
+        values[usize::from(bytes[i])] += 1;
+        steps[usize::from(bytes[i].wrapping_sub(bytes[i - 1]))] += 1;
+        n += 1;
+    }
+    let entropy = |h: &[u32; 256]| -> f64 {
+        h.iter()
+            .filter(|&&k| k > 0)
+            .map(|&k| {
+                let p = f64::from(k) / f64::from(n);
+                -p * p.log2()
+            })
+            .sum()
+    };
+    entropy(&values) > 7.5 && entropy(&steps) > 7.5
 }
 
 #[cfg(test)]
@@ -322,6 +407,63 @@ mod tests {
                 assert_eq!(out, want, "size {size}, {n} of {total} elements");
             }
         }
+    }
+
+    fn xorshift_bytes(n: usize) -> Vec<u8> {
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        (0..n)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x as u8
+            })
+            .collect()
+    }
+
+    #[test]
+    fn noise_is_told_from_counters_runs_and_smooth_bytes() {
+        assert!(looks_like_noise(&xorshift_bytes(8192)));
+        let counter: Vec<u8> = (0..8192u32).map(|i| i as u8).collect();
+        assert!(!looks_like_noise(&counter), "uniform bytes, constant steps");
+        assert!(!looks_like_noise(&[7u8; 8192]));
+        let smooth: Vec<u8> = (0..8192u32).map(|i| (i / 40) as u8).collect();
+        assert!(!looks_like_noise(&smooth));
+        assert!(
+            !looks_like_noise(&xorshift_bytes(1000)),
+            "too short to tell"
+        );
+    }
+
+    #[test]
+    fn a_chunk_with_stored_noise_planes_inflates_to_the_shuffled_chunk() {
+        use std::io::Read;
+        // Four planes of 8192 bytes, 5000 of each from values: noise, a counter, noise,
+        // a constant; the rest zero padding.
+        let (total, real) = (8192usize, 5000usize);
+        let noise = xorshift_bytes(2 * real);
+        let mut buf = vec![0u8; 4 * total];
+        for i in 0..real {
+            buf[i] = noise[i];
+            buf[total + i] = i as u8;
+            buf[2 * total + i] = noise[real + i];
+            buf[3 * total + i] = 0x40;
+        }
+        let mut c = flate2::Compress::new(flate2::Compression::new(1), true);
+        let mut level = 1;
+        let z = deflate_planes(&mut c, &mut level, &buf, total, real).expect("shrinks");
+        let mut back = Vec::new();
+        flate2::read::ZlibDecoder::new(&z[..])
+            .read_to_end(&mut back)
+            .unwrap();
+        assert_eq!(back, buf);
+        // The noise is stored (about its own length), the rest deflates to little.
+        assert!(z.len() < 2 * real + 1000, "{} bytes", z.len());
+        assert!(z.len() <= deflate(&buf, 1).unwrap().len());
+        // The state ends at level 0 or 1 and a reset one gives the same stream again.
+        c.reset();
+        let again = deflate_planes(&mut c, &mut level, &buf, total, real).unwrap();
+        assert_eq!(again, z);
     }
 
     #[test]
