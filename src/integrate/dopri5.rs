@@ -120,10 +120,14 @@ pub(super) fn initial_step<R: Rhs>(
     ((100.0 * h).min(h1).min(max_step), 1)
 }
 
-/// Step factor after an accepted step (PI control, Hairer's constants).
+/// Step factor after an accepted step (PI control, Hairer's constants):
+/// `h / clamp(err^{α} err_old^{−β} / SAFE)`, α = 0.2 − 0.75 β. The power quotient is taken as one
+/// `exp(α ln err − β ln err_old)` (two cheap calls instead of two `pow`); it differs from the
+/// quotient of the two powers by a few ulp, which moves the next step size by as much — far
+/// inside the controller's own safety factor.
 pub(super) fn next_step_accepted(h: f64, err: f64, err_old: f64) -> f64 {
-    let fac11 = err.powf(EXPO1);
-    let fac = (fac11 / err_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+    let quotient = (EXPO1 * err.ln() - BETA * err_old.ln()).exp();
+    let fac = (quotient / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
     h / fac
 }
 
@@ -157,6 +161,85 @@ fn lawson_factors(z: f64) -> ([f64; 7], [f64; 7]) {
     (dn, up)
 }
 
+/// The Lawson weights of one trial step, z = λ_ω h. `FACTORED` (z ≤ [`FACTORED_Z_MAX`]):
+/// `ω_i = e^{−z c_i} (ω0 + h Σ_j a_ij e^{z c_j} κ_j)` with the factors `dn = e^{−z c}`,
+/// `up = e^{z c}`; otherwise term by term, `ω_i = e^{−z c_i} ω0 + h Σ_j a_ij e^{−z (c_i − c_j)} κ_j`.
+/// A constant parameter, so the common factored step carries no trace of the other form.
+struct Lawson<const FACTORED: bool> {
+    z: f64,
+    lam_w: f64,
+    dn: [f64; 7],
+    up: [f64; 7],
+}
+
+impl<const FACTORED: bool> Lawson<FACTORED> {
+    #[inline(always)]
+    fn new(lam_w: f64, h: f64) -> Self {
+        let z = lam_w * h;
+        let (dn, up) = if FACTORED {
+            lawson_factors(z)
+        } else {
+            ([1.0; 7], [1.0; 7])
+        };
+        Self { z, lam_w, dn, up }
+    }
+
+    /// κ_j = dω/dt + λ_ω ω at stage j; in the factored form already times e^{z c_j}.
+    #[inline(always)]
+    fn kappa(&self, j: usize, dw: f64, w: f64) -> f64 {
+        let kj = dw + self.lam_w * w;
+        if FACTORED { self.up[j] * kj } else { kj }
+    }
+
+    /// Weight of κ_j in the spin of stage i (c_i: node i, or 1 for the error estimate).
+    #[inline(always)]
+    fn weight(&self, ci: f64, j: usize) -> f64 {
+        if FACTORED {
+            1.0
+        } else {
+            decay(self.z, ci - C[j])
+        }
+    }
+
+    /// ω0's part and the closing factor of the spin at node c_i.
+    #[inline(always)]
+    fn start(&self, ci: f64, w0: f64) -> f64 {
+        if FACTORED { w0 } else { decay(self.z, ci) * w0 }
+    }
+    #[inline(always)]
+    fn close(&self, i: usize, w: f64) -> f64 {
+        if FACTORED { self.dn[i] * w } else { w }
+    }
+}
+
+/// Stage `I` of the tableau (1 ≤ I ≤ 6; stage 6 is the 5th-order solution y1): the state
+/// `y0 + h Σ_j a_Ij k_j` with the Lawson spin in its place. `I` is a constant, so the sums are
+/// unrolled and the zero entries of A vanish at compile time; the terms are added in the order
+/// j = 0, 1, … as in the textbook loop (in the factored form the weight is exactly 1).
+#[inline(always)]
+fn stage<const I: usize, const FACTORED: bool>(
+    y0: &StateVec,
+    k: &[StateVec; 7],
+    q: &[f64; 7],
+    h: f64,
+    lawson: &Lawson<FACTORED>,
+) -> StateVec {
+    let mut yi = *y0;
+    let mut wi = lawson.start(C[I], y0[4]);
+    for j in 0..I {
+        if A[I][j] != 0.0 {
+            yi += (h * A[I][j]) * k[j];
+            wi += if FACTORED {
+                h * A[I][j] * q[j]
+            } else {
+                h * A[I][j] * lawson.weight(C[I], j) * q[j]
+            };
+        }
+    }
+    yi[4] = lawson.close(I, wi);
+    yi
+}
+
 /// One trial step of size h = t1 − t (not yet accepted).
 ///
 /// The Lawson spin stages `ω_i = e^{−z c_i} ω0 + h Σ_j a_ij e^{−z (c_i − c_j)} κ_j` (z = λ_ω h)
@@ -175,45 +258,67 @@ pub(super) fn step<R: Rhs>(
     rtol: f64,
     atol: &StateVec,
 ) -> Trial {
-    let z = lam_w * h;
-    let factored = z <= FACTORED_Z_MAX;
-    let (dn, up) = lawson_factors(if factored { z } else { 0.0 });
-    let w0 = y0[4];
-    let mut k = [StateVec::zeros(); 7];
-    // κ_j = dω/dt + λω at stage j; in the factored form already times e^{z c_j}
-    let mut q = [0.0; 7];
-    let kappa = |j: usize, dw: f64, w: f64| {
-        let kj = dw + lam_w * w;
-        if factored { up[j] * kj } else { kj }
-    };
-    k[0] = *f0;
-    q[0] = kappa(0, f0[4], w0);
-    let mut y1 = *y0;
-    for i in 1..7 {
-        let mut yi = *y0;
-        let mut wi = if factored { w0 } else { decay(z, C[i]) * w0 };
-        for j in 0..i {
-            if A[i][j] != 0.0 {
-                yi += (h * A[i][j]) * k[j];
-                let g = if factored { 1.0 } else { decay(z, C[i] - C[j]) };
-                wi += h * A[i][j] * g * q[j];
-            }
-        }
-        if factored {
-            wi *= dn[i];
-        }
-        yi[4] = wi;
-        if i < 6 {
-            k[i] = rhs.eval(t + C[i] * h, &yi);
-            q[i] = kappa(i, k[i][4], wi);
-        } else {
-            y1 = yi;
-        }
+    if lam_w * h <= FACTORED_Z_MAX {
+        trial(
+            rhs,
+            t,
+            y0,
+            f0,
+            &Lawson::<true>::new(lam_w, h),
+            h,
+            t1,
+            rtol,
+            atol,
+        )
+    } else {
+        trial(
+            rhs,
+            t,
+            y0,
+            f0,
+            &Lawson::<false>::new(lam_w, h),
+            h,
+            t1,
+            rtol,
+            atol,
+        )
     }
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn trial<R: Rhs, const FACTORED: bool>(
+    rhs: &R,
+    t: f64,
+    y0: &StateVec,
+    f0: &StateVec,
+    lawson: &Lawson<FACTORED>,
+    h: f64,
+    t1: f64,
+    rtol: f64,
+    atol: &StateVec,
+) -> Trial {
+    let mut k = [StateVec::zeros(); 7];
+    let mut q = [0.0; 7];
+    k[0] = *f0;
+    q[0] = lawson.kappa(0, f0[4], y0[4]);
+    macro_rules! rhs_stage {
+        ($i:literal) => {
+            let yi = stage::<$i, FACTORED>(y0, &k, &q, h, lawson);
+            k[$i] = rhs.eval(t + C[$i] * h, &yi);
+            q[$i] = lawson.kappa($i, k[$i][4], yi[4]);
+        };
+    }
+    rhs_stage!(1);
+    rhs_stage!(2);
+    rhs_stage!(3);
+    rhs_stage!(4);
+    rhs_stage!(5);
+    let y1 = stage::<6, FACTORED>(y0, &k, &q, h, lawson);
     // FSAL stage at y1 (with the rates, for the next step)
     let (f1, rates1) = rhs.eval_with_rates(t1, &y1);
     k[6] = f1;
-    q[6] = kappa(6, f1[4], y1[4]);
+    q[6] = lawson.kappa(6, f1[4], y1[4]);
 
     let mut e = StateVec::zeros();
     let mut ew = 0.0;
@@ -221,14 +326,17 @@ pub(super) fn step<R: Rhs>(
     for j in 0..7 {
         if E[j] != 0.0 {
             e += (h * E[j]) * k[j];
-            let g = if factored { 1.0 } else { decay(z, 1.0 - C[j]) };
-            ew += h * E[j] * g * q[j];
+            ew += if FACTORED {
+                h * E[j] * q[j]
+            } else {
+                h * E[j] * lawson.weight(1.0, j) * q[j]
+            };
         }
         if D[j] != 0.0 {
             r5 += (h * D[j]) * k[j];
         }
     }
-    e[4] = if factored { dn[6] * ew } else { ew };
+    e[4] = lawson.close(6, ew);
     let err = if all_finite(&y1) && all_finite(&f1) {
         scaled_max(&e, y0, &y1, rtol, atol)
     } else {
@@ -238,12 +346,117 @@ pub(super) fn step<R: Rhs>(
     let r2 = y1 - y0;
     let r3 = h * f0 - r2;
     let r4 = r2 - h * f1 - r3;
-    let step = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lam_w, err);
+    let step = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lawson.lam_w, err);
     Trial {
         step,
         err,
         f1,
         rates1,
         evals: 6,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The textbook controller: two powers (Hairer's DOPRI5, `fac11 / facold^β`).
+    fn with_powers(h: f64, err: f64, err_old: f64) -> f64 {
+        let fac = (err.powf(EXPO1) / err_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        h / fac
+    }
+
+    #[test]
+    fn the_step_factor_is_the_quotient_of_the_two_powers_to_a_few_ulp() {
+        // err over the accepted range (0, 1], err_old over its range [1e-4, 1] (it is floored
+        // at 1e-4 after each accepted step), log-spaced.
+        let mut worst: f64 = 0.0;
+        for i in 0..=400 {
+            let err = 10f64.powf(-12.0 + 12.0 * f64::from(i) / 400.0);
+            for k in 0..=40 {
+                let err_old = 10f64.powf(-4.0 + 4.0 * f64::from(k) / 40.0);
+                let a = next_step_accepted(1.0, err, err_old);
+                let b = with_powers(1.0, err, err_old);
+                worst = worst.max((a - b).abs() / b);
+            }
+        }
+        // exp of a sum of two logarithms of size ≤ 28: each rounding of ln is magnified by
+        // the factor |ln| ≤ 28 at most, so a bound of 64 ulp is generous and still tight.
+        assert!(
+            worst <= 64.0 * f64::EPSILON,
+            "worst relative difference {worst:e}"
+        );
+        // The clamps: no error grows the step by FAC_MAX, a unit error shrinks it.
+        assert_eq!(next_step_accepted(1.0, 0.0, 1e-4), FAC_MAX);
+        assert!(next_step_accepted(1.0, 1.0, 1e-4) < 1.0);
+    }
+
+    /// Linear test problem y' = A y with a spin that relaxes at a rate λ_ω and is driven by
+    /// the velocity, so that κ ≠ 0 and every Lawson weight matters.
+    struct Linear {
+        lam_w: f64,
+    }
+    impl Rhs for Linear {
+        fn eval(&self, _t: f64, y: &StateVec) -> StateVec {
+            StateVec::new(
+                y[2],
+                y[3],
+                -2.0 * y[2] + y[3],
+                -y[2] - 3.0 * y[3],
+                -self.lam_w * y[4] + y[2],
+            )
+        }
+        fn relaxation_rates(&self, _t: f64, _y: &StateVec) -> (f64, f64) {
+            (2.0, self.lam_w)
+        }
+    }
+
+    #[test]
+    fn the_factored_and_the_termwise_lawson_forms_take_the_same_step() {
+        let y0 = StateVec::new(0.1, -0.2, 1.0, 0.5, 3.0);
+        let atol = StateVec::repeat(1e-9);
+        for (lam_w, h) in [(0.0, 0.1), (1.0, 0.1), (50.0, 0.1), (4000.0, 0.1)] {
+            let rhs = Linear { lam_w };
+            let f0 = rhs.eval(0.0, &y0);
+            let run = |factored: bool| {
+                if factored {
+                    trial(
+                        &rhs,
+                        0.0,
+                        &y0,
+                        &f0,
+                        &Lawson::<true>::new(lam_w, h),
+                        h,
+                        h,
+                        1e-6,
+                        &atol,
+                    )
+                } else {
+                    trial(
+                        &rhs,
+                        0.0,
+                        &y0,
+                        &f0,
+                        &Lawson::<false>::new(lam_w, h),
+                        h,
+                        h,
+                        1e-6,
+                        &atol,
+                    )
+                }
+            };
+            let (a, b) = (run(true), run(false));
+            for i in 0..5 {
+                let scale = a.step.y1[i].abs().max(1e-300);
+                assert!(
+                    (a.step.y1[i] - b.step.y1[i]).abs() <= 1e-13 * scale,
+                    "λ_ω h = {}: component {i}: {} against {}",
+                    lam_w * h,
+                    a.step.y1[i],
+                    b.step.y1[i]
+                );
+            }
+            assert!((a.err - b.err).abs() <= 1e-9 * b.err.max(1e-12));
+        }
     }
 }

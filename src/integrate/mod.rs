@@ -195,6 +195,8 @@ pub struct Integrator {
     h_next: f64,
     /// Dopri5: previous accepted error norm (PI control).
     err_old: f64,
+    /// Whether `kind`'s parameters were checked (once: they never change).
+    validated: bool,
     stats: Stats,
 }
 
@@ -210,6 +212,7 @@ impl Integrator {
             cache: None,
             h_next: 0.0,
             err_old: 1e-4,
+            validated: false,
             stats: Stats::default(),
         }
     }
@@ -247,7 +250,10 @@ impl Integrator {
         if !(t.is_finite() && t_end.is_finite() && t_end > t) {
             return Err(IntegrationError::EmptyInterval { t, t_end });
         }
-        self.validate()?;
+        if !self.validated {
+            self.validate()?;
+            self.validated = true;
+        }
         if !all_finite(y) {
             return Err(IntegrationError::NonFinite { t, h: 0.0 });
         }

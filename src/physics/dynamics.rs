@@ -224,7 +224,7 @@ impl<'a, L: Lift, T: Torque, S: ShearLift> Dynamics<'a, L, T, S> {
     }
 
     /// dy/dt and the relaxation rates (λ_v, λ_ω) (1/s) from one field sample.
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, y: &StateVec) -> (StateVec, f64, f64) {
         let p = Point2::new(y[0], y[1]);
         let gas: GasSample = self.field.sample(&p);
@@ -279,18 +279,18 @@ impl<'a, L: Lift, T: Torque, S: ShearLift> Dynamics<'a, L, T, S> {
 }
 
 impl<L: Lift, T: Torque, S: ShearLift> Rhs for Dynamics<'_, L, T, S> {
-    #[inline]
+    #[inline(always)]
     fn eval(&self, _t: f64, y: &StateVec) -> StateVec {
         self.evaluate(y).0
     }
     /// λ_v = f(Re_p)/τ_p (the drag's own linear rate; exact for Stokes drag) and
     /// λ_ω = f_R(Re_r)/τ_ω (0 without a torque law).
-    #[inline]
+    #[inline(always)]
     fn relaxation_rates(&self, _t: f64, y: &StateVec) -> (f64, f64) {
         let (_, a, b) = self.evaluate(y);
         (a, b)
     }
-    #[inline]
+    #[inline(always)]
     fn eval_with_rates(&self, _t: f64, y: &StateVec) -> (StateVec, (f64, f64)) {
         let (f, a, b) = self.evaluate(y);
         (f, (a, b))
