@@ -67,20 +67,29 @@ pub struct Peak {
     pub y: f64,
 }
 
+/// Cells whose value is within this fraction of the largest count as tied with it: in a scene
+/// symmetric about y = 0 the mirror-image cells differ only by rounding, and which of them
+/// came out larger would otherwise be decided by the last bits of the summation.
+pub const PEAK_TIE_REL: f64 = 1e-6;
+
 /// The peak of `values` over cells with centre x < `x_below`; `None` if there is none or all
-/// are zero.
+/// are zero. Of the cells tied with the largest value ([`PEAK_TIE_REL`]) the one with the
+/// largest y is taken, then the smallest x; the value is that cell's own.
 pub fn peak_upstream(f: &Fields, values: &[f64], x_below: f64) -> Option<Peak> {
-    let mut best: Option<Peak> = None;
-    for iy in 0..f.grid.ny {
-        for ix in 0..f.grid.nx {
-            let (x, y) = f.centre(ix, iy);
-            let v = values[iy * f.grid.nx + ix];
-            if x < x_below && v > 0.0 && best.is_none_or(|b| v > b.value) {
-                best = Some(Peak { value: v, x, y });
-            }
-        }
-    }
-    best
+    let cells = || {
+        (0..f.grid.ny).flat_map(move |iy| {
+            (0..f.grid.nx).filter_map(move |ix| {
+                let (x, y) = f.centre(ix, iy);
+                let v = values[iy * f.grid.nx + ix];
+                (x < x_below && v > 0.0).then_some(Peak { value: v, x, y })
+            })
+        })
+    };
+    let top = cells().map(|c| c.value).fold(0.0, f64::max);
+    let tied = top * (1.0 - PEAK_TIE_REL);
+    cells()
+        .filter(|c| c.value >= tied)
+        .reduce(|b, c| if (c.y, -c.x) > (b.y, -b.x) { c } else { b })
 }
 
 /// The reflected layer on the stagnation line.
@@ -206,5 +215,29 @@ mod tests {
         let p = peak_upstream(&f, &f.reflected.clone(), -0.1).unwrap();
         assert_eq!(p.value, 2.0);
         assert!((p.x + 0.65).abs() < 1e-12);
+    }
+
+    #[test]
+    fn of_two_mirror_cells_tied_to_rounding_the_upper_one_is_the_peak_either_way() {
+        let g = grid();
+        let nx = g.nx;
+        assert!(g.ny >= 2, "the test grid needs two rows");
+        for (lower, upper) in [(3.0, 3.0 * (1.0 - 1e-12)), (3.0 * (1.0 - 1e-12), 3.0)] {
+            let mut f = Fields::zeros(g.clone());
+            f.reflected[2] = lower; // row 0
+            f.reflected[nx + 2] = upper; // row 1, same column
+            let p = peak_upstream(&f, &f.reflected.clone(), f64::INFINITY).unwrap();
+            assert_eq!((p.x, p.y), f.centre(2, 1));
+            assert_eq!(p.value, upper);
+        }
+        // A value larger by more than the tie fraction wins wherever it is.
+        let mut f = Fields::zeros(g.clone());
+        f.reflected[2] = 3.0;
+        f.reflected[nx + 2] = 3.0 * (1.0 - 1e-3);
+        let p = peak_upstream(&f, &f.reflected.clone(), f64::INFINITY).unwrap();
+        assert_eq!(
+            (p.x, p.y, p.value),
+            (f.centre(2, 0).0, f.centre(2, 0).1, 3.0)
+        );
     }
 }

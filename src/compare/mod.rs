@@ -27,7 +27,8 @@
 //!   hit.
 //! - crossing: |y − y_c| at the first crossing of x = x_c after the first impact, over the
 //!   reflected particles that cross it before leaving the domain.
-//! - peak in front: the largest total n/n∞ over the grid cells whose centre has x < x_c.
+//! - peak in front: the largest total n/n∞ over the grid cells whose centre has x < x_c (ties
+//!   to [`field::PEAK_TIE_REL`]: the cell with the largest y).
 //! - reflected-layer width ([`field::layer_width`]): on the stagnation line, the band
 //!   |y − y_c| ≤ 0.25 R, the band-averaged reflected n/n∞ per grid column upstream of x_le;
 //!   from its peak column walk upstream to where it falls below 5 % of that peak; the width is
