@@ -223,7 +223,7 @@ mod tests {
         let nx = g.nx;
         assert!(g.ny >= 2, "the test grid needs two rows");
         for (lower, upper) in [(3.0, 3.0 * (1.0 - 1e-12)), (3.0 * (1.0 - 1e-12), 3.0)] {
-            let mut f = Fields::zeros(g.clone());
+            let mut f = Fields::zeros(g);
             f.reflected[2] = lower; // row 0
             f.reflected[nx + 2] = upper; // row 1, same column
             let p = peak_upstream(&f, &f.reflected.clone(), f64::INFINITY).unwrap();
@@ -231,7 +231,7 @@ mod tests {
             assert_eq!(p.value, upper);
         }
         // A value larger by more than the tie fraction wins wherever it is.
-        let mut f = Fields::zeros(g.clone());
+        let mut f = Fields::zeros(g);
         f.reflected[2] = 3.0;
         f.reflected[nx + 2] = 3.0 * (1.0 - 1e-3);
         let p = peak_upstream(&f, &f.reflected.clone(), f64::INFINITY).unwrap();
