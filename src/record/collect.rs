@@ -158,6 +158,9 @@ impl CollectSpec {
 /// ([`Collector`] keeps at most about twice the number of distinct cells it visited, or this).
 const RESIDENCE_COMPACT_AT: usize = 1 << 16;
 
+/// Residence entries reserved for each particle when a grid is recorded.
+const RESIDENCE_START: usize = 256;
+
 /// Sub-chord ranges at most this long are walked one by one, longer ones are first tested
 /// against the grid box as a whole.
 const LINEAR_RANGE: usize = 8;
@@ -453,8 +456,12 @@ impl Collector {
         let mut next_x = face(ax, ddx, ix);
         let mut next_y = face(ay, ddy, iy);
         let (nx, ny) = (grid.nx as i64, grid.ny as i64);
-        let inside = |ix: i64, iy: i64| ix >= 0 && iy >= 0 && ix < nx && iy < ny;
-        let s1 = next_x.min(next_y).min(1.0);
+        // As unsigned, a negative index is past the end: one comparison per axis.
+        let inside = |ix: i64, iy: i64| (ix as u64) < nx as u64 && (iy as u64) < ny as u64;
+        // The face parameters are never NaN (finite over finite non-zero, or +∞), so the
+        // smaller of two is one comparison (the sign of a zero does not matter below).
+        let min = |p: f64, q: f64| if q < p { q } else { p };
+        let s1 = min(min(next_x, next_y), 1.0);
         if s1 > 0.0 && inside(ix, iy) {
             self.deposit_piece(grid, a, b, dt, population, (0.0, s1), (ix, iy));
         }
@@ -473,7 +480,7 @@ impl Collector {
                 iy += if ddy > 0.0 { 1 } else { -1 };
                 next_y += step_y;
             }
-            let s1 = next_x.min(next_y).min(1.0);
+            let s1 = min(min(next_x, next_y), 1.0);
             if s1 > s0 && inside(ix, iy) {
                 self.deposit_piece(grid, a, b, dt, population, (s0, s1), (ix, iy));
             }
@@ -673,6 +680,11 @@ impl Observer for Collector {
         self.unpinned = 0;
         self.impacts.clear();
         self.residence.clear();
+        if self.spec.grid.is_some() {
+            // A particle crossing the grid leaves hundreds of entries: grown from empty, the
+            // list was reallocated 7 times per particle on S2.
+            self.residence.reserve(RESIDENCE_START);
+        }
         self.compact_at = RESIDENCE_COMPACT_AT;
         self.impacts_by_body.clear();
         self.cloud.clear();
