@@ -4,9 +4,9 @@
 //! deflate is `zlib-rs` instead of the zlib the HDF5 library was built with. On the chunks of
 //! S2's trajectory file, `zlib-rs` at level 1 took about a third of the time of zlib's level 1
 //! for about a fifth more bytes, at level 2 about half the time for the same bytes. Within a
-//! chunk's stream, the shuffled planes that look like noise (the low bytes of most floats) are
-//! stored instead of deflated ([`deflate_planes`]): deflate's fixed codes would only lengthen
-//! them, at tens of instructions a byte.
+//! chunk's stream, the shuffled planes in which level 1 would find few repeats (the low bytes
+//! of most floats) are stored instead of deflated ([`deflate_planes`]): its fixed codes would
+//! only lengthen them, at tens of instructions a byte.
 //!
 //! A write-out that ends inside a chunk writes that chunk padded (the padding lies past the
 //! dataset's extent and is never read); the next write-out writes the chunk again with the
@@ -284,9 +284,8 @@ fn filter_chunk(piece: &[u8], per_chunk: usize, size: usize) -> (u32, Vec<u8>) {
 /// The zlib stream of a shuffled chunk `buf` (planes of `total` bytes, the first `real` of
 /// each from values, the rest zero padding), made with the state `c` (fresh or reset; its
 /// level is `*level` and is left in it): each plane's values at [`DEFLATE_LEVEL`], or stored
-/// (level 0) where they look like noise ([`looks_like_noise`]: the low bytes of most floats,
-/// which deflate's fixed codes would only lengthen, at a cost of tens of instructions a
-/// byte), and the padding at [`DEFLATE_LEVEL`]. `None` if the stream would not be shorter
+/// (level 0) where they look like noise to it ([`looks_like_noise`]: the low bytes of most
+/// floats), and the padding at [`DEFLATE_LEVEL`]. `None` if the stream would not be shorter
 /// than `buf` (the chunk is then stored unfiltered by deflate).
 fn deflate_planes(
     c: &mut flate2::Compress,
@@ -331,34 +330,34 @@ fn deflate_planes(
     }
 }
 
-/// Whether deflate would find nothing in `bytes`: both the bytes and their differences
-/// from the previous byte have an entropy above 7.5 bits (of 8), estimated from up to 4096
-/// evenly spaced of them. The differences catch counters (a sequence 0, 1, 2, … has
-/// uniform bytes but repeats, and deflates to almost nothing). Runs shorter than 1024 bytes
-/// are never called noise.
+/// Whether deflate at level 1 would find little to shorten in `bytes`: fewer than one in
+/// eight of the 4-byte windows of four evenly spaced 256-byte pieces of it repeat an earlier
+/// window (as remembered by a 1024-entry table, one window per slot). Level 1
+/// (`deflate_quick`) codes bytes with fixed codes of 8 or 9 bits, so it gains only from such
+/// repeats: on the low bytes of floats, also where every third value is an exact zero (the z
+/// of points and vectors), it lengthens the data, at tens of instructions a byte. Counters
+/// (0, 1, 2, …) and runs repeat and are deflated. Fewer than 1024 bytes are always deflated.
 fn looks_like_noise(bytes: &[u8]) -> bool {
+    const PIECE: usize = 256;
+    // A slot holds its window xor this mark, so that the zeroed table holds no window.
+    const MARK: u32 = 0x9E37_79B9;
     if bytes.len() < 1024 {
         return false;
     }
-    let stride = (bytes.len() / 4096).max(1);
-    let mut values = [0u32; 256];
-    let mut steps = [0u32; 256];
-    let mut n = 0u32;
-    for i in (1..bytes.len()).step_by(stride) {
-        values[usize::from(bytes[i])] += 1;
-        steps[usize::from(bytes[i].wrapping_sub(bytes[i - 1]))] += 1;
-        n += 1;
+    let spacing = (bytes.len() - PIECE) / 3;
+    let mut seen = [0u32; 1024];
+    let (mut repeats, mut n) = (0usize, 0usize);
+    for k in 0..4 {
+        let piece = &bytes[k * spacing..k * spacing + PIECE];
+        for w in piece.windows(4) {
+            let v = u32::from_le_bytes([w[0], w[1], w[2], w[3]]);
+            let slot = (v.wrapping_mul(2_654_435_761) >> 22) as usize;
+            repeats += usize::from(seen[slot] == v ^ MARK);
+            seen[slot] = v ^ MARK;
+            n += 1;
+        }
     }
-    let entropy = |h: &[u32; 256]| -> f64 {
-        h.iter()
-            .filter(|&&k| k > 0)
-            .map(|&k| {
-                let p = f64::from(k) / f64::from(n);
-                -p * p.log2()
-            })
-            .sum()
-    };
-    entropy(&values) > 7.5 && entropy(&steps) > 7.5
+    repeats * 8 < n
 }
 
 #[cfg(test)]
@@ -424,6 +423,11 @@ mod tests {
     #[test]
     fn noise_is_told_from_counters_runs_and_smooth_bytes() {
         assert!(looks_like_noise(&xorshift_bytes(8192)));
+        // Noise with every third byte zero (a shuffled plane of x, y, 0 vectors) has no
+        // repeats either.
+        let mut xy0 = xorshift_bytes(8192);
+        xy0.iter_mut().step_by(3).for_each(|b| *b = 0);
+        assert!(looks_like_noise(&xy0));
         let counter: Vec<u8> = (0..8192u32).map(|i| i as u8).collect();
         assert!(!looks_like_noise(&counter), "uniform bytes, constant steps");
         assert!(!looks_like_noise(&[7u8; 8192]));
