@@ -65,7 +65,7 @@ fn shuffle_padded(real: &[u8], size: usize, total: usize, out: &mut [u8]) {
     match size {
         2 => gather::<2>(real, total, out),
         4 => gather::<4>(real, total, out),
-        8 => gather::<8>(real, total, out),
+        8 => gather8(real, total, out),
         _ => {
             for (j, plane) in out.chunks_exact_mut(total).enumerate() {
                 for (d, e) in plane.iter_mut().zip(real.chunks_exact(size)) {
@@ -100,6 +100,49 @@ fn gather<const S: usize>(real: &[u8], total: usize, out: &mut [u8]) {
     for (i, e) in rest.chunks_exact(S).enumerate() {
         for j in 0..S {
             out[j * total + done + i] = e[j];
+        }
+    }
+}
+
+/// The gather of [`shuffle_padded`] for 8-byte elements: eight elements at a time, as an
+/// 8 × 8 byte transpose of eight words (three rounds of block swaps: 4 × 4, 2 × 2, 1 × 1).
+fn gather8(real: &[u8], total: usize, out: &mut [u8]) {
+    let n = real.len() / 8;
+    let blocks = real.chunks_exact(64);
+    let rest = blocks.remainder();
+    for (b, block) in blocks.enumerate() {
+        let mut x = [0u64; 8];
+        for (w, e) in x.iter_mut().zip(block.chunks_exact(8)) {
+            *w = u64::from_le_bytes([e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7]]);
+        }
+        transpose8(&mut x);
+        for (j, w) in x.iter().enumerate() {
+            out[j * total + 8 * b..j * total + 8 * b + 8].copy_from_slice(&w.to_le_bytes());
+        }
+    }
+    let done = n - rest.len() / 8;
+    for (i, e) in rest.chunks_exact(8).enumerate() {
+        for (j, &byte) in e.iter().enumerate() {
+            out[j * total + done + i] = byte;
+        }
+    }
+}
+
+/// Transpose the 8 × 8 bytes of `x` (byte j of word i, little-endian, goes to byte i of word j).
+fn transpose8(x: &mut [u64; 8]) {
+    for (shift, mask, pairs) in [
+        (
+            32u32,
+            0x0000_0000_FFFF_FFFFu64,
+            [(0usize, 4usize), (1, 5), (2, 6), (3, 7)],
+        ),
+        (16, 0x0000_FFFF_0000_FFFF, [(0, 2), (1, 3), (4, 6), (5, 7)]),
+        (8, 0x00FF_00FF_00FF_00FF, [(0, 1), (2, 3), (4, 5), (6, 7)]),
+    ] {
+        for (i, k) in pairs {
+            let (a, b) = (x[i], x[k]);
+            x[i] = (a & mask) | ((b & mask) << shift);
+            x[k] = ((a >> shift) & mask) | (b & !mask);
         }
     }
 }
@@ -381,6 +424,18 @@ mod tests {
         assert_eq!(out, bytes);
         shuffle(&bytes[..4], 4, &mut out);
         assert_eq!(out, &bytes[..4]);
+    }
+
+    #[test]
+    fn the_byte_transpose_moves_byte_j_of_word_i_to_byte_i_of_word_j() {
+        let mut x = [0u64; 8];
+        for (i, w) in x.iter_mut().enumerate() {
+            *w = u64::from_le_bytes(std::array::from_fn(|j| (16 * i + j) as u8));
+        }
+        transpose8(&mut x);
+        for (j, w) in x.iter().enumerate() {
+            assert_eq!(w.to_le_bytes(), std::array::from_fn(|i| (16 * i + j) as u8));
+        }
     }
 
     #[test]
