@@ -539,7 +539,7 @@ const EXIT_SAMPLES: usize = 8;
 /// two of the samples within one step is not seen; the box is far from bodies in every shipped
 /// scene and steps are short against it.)
 fn first_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<(f64, Side)> {
-    if step_box_inside(world, path.0) {
+    if path_box_inside(world, path, theta_limit) {
         return None;
     }
     let outside = |theta: f64| -> Option<Side> { side_outside(world, &path.position(theta)) };
@@ -564,6 +564,25 @@ fn first_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<(f
         lo = hi;
     }
     None
+}
+
+/// Whether the path provably stays strictly inside the domain box for θ ∈ [0, `theta_limit`]:
+/// the whole step's cheap test [`step_box_inside`] first (it holds for most steps), then, for
+/// a polynomial dense output, the box of its Bernstein control points on that part only
+/// ([`PathPolynomial::hull_box_until`]): a step cut short by a wall contact near the domain's
+/// edge (a channel) then needs no sampling.
+fn path_box_inside(world: &World, path: &StepPath<'_>, theta_limit: f64) -> bool {
+    if step_box_inside(world, path.0) {
+        return true;
+    }
+    match path.polynomial() {
+        Some(x) if x.is_finite() => {
+            let b = x.hull_box_until(theta_limit);
+            let d = &world.domain;
+            b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
+        }
+        _ => false,
+    }
 }
 
 /// Whether the whole step's path provably stays inside the domain box: the chord from y0 to y1

@@ -36,21 +36,6 @@ pub(super) enum Entry {
     At { theta: f64, body: usize, k: u32 },
 }
 
-/// The Bernstein control points' bounding box of x(θ) on [0, 1] (it holds the whole path).
-pub(super) fn hull_box(x: &PathPolynomial) -> Aabb {
-    let mut lo = x.c[0];
-    let mut hi = x.c[0];
-    for d in 0..2 {
-        let a: [f64; 5] = std::array::from_fn(|k| x.c[k][d]);
-        let b = Bernstein::from_power(&a[..=4]);
-        for &v in b.coefficients() {
-            lo[d] = lo[d].min(v);
-            hi[d] = hi[d].max(v);
-        }
-    }
-    Aabb::new(Point2::from(lo), Point2::from(hi))
-}
-
 /// First θ at which x(θ) is within `rho` of the disc |p − c| ≤ `radius` (as a squared distance:
 /// |x − c|² − (R + ρ)² ≤ 0).
 pub(super) fn disc_entry(
@@ -171,7 +156,7 @@ pub(super) fn body_entry(
 
 /// Box of `x`'s hull loosened by `pad`.
 pub(super) fn padded_hull(x: &PathPolynomial, pad: f64) -> Aabb {
-    hull_box(x).loosened(pad)
+    x.hull_box_until(1.0).loosened(pad)
 }
 
 #[cfg(test)]
@@ -231,23 +216,5 @@ mod tests {
         let got = disc_entry(&x, 2, &Point2::origin(), 0.3, 0.2, 1e-12).unwrap();
         assert!((got - want).abs() <= 1.0 / n as f64, "{got} vs {want}");
         assert!(f(got) <= 0.0 && f(got) > -1e-12);
-    }
-
-    #[test]
-    fn hull_box_holds_the_path() {
-        let x = PathPolynomial {
-            c: [
-                Vec2::new(0.1, -0.2),
-                Vec2::new(0.5, 0.3),
-                Vec2::new(-0.7, 0.4),
-                Vec2::new(0.2, -0.9),
-                Vec2::new(0.3, 0.1),
-            ],
-        };
-        let b = hull_box(&x);
-        for i in 0..=1000 {
-            let p = x.position(i as f64 / 1000.0);
-            assert!(b.contains_local_point(&p), "{p:?}");
-        }
     }
 }

@@ -1,6 +1,8 @@
 //! The path of a particle centre over one step, and how far it can stray from a chord.
 
+use super::roots::Bernstein;
 use crate::state::{Point2, Vec2};
+use parry2d_f64::bounding_volume::Aabb;
 
 /// A path of a particle centre over one integration step, θ ∈ [0, 1] ↦ position; `velocity` is
 /// d(position)/dt (m/s) and `duration` the step length (s), so d(position)/dθ = duration·velocity.
@@ -59,6 +61,28 @@ impl PathPolynomial {
     #[inline]
     pub fn is_finite(&self) -> bool {
         self.c.iter().all(|v| v.x.is_finite() && v.y.is_finite())
+    }
+
+    /// A box holding the path on θ ∈ [0, `theta`] (0 < θ ≤ 1): the bounding box of the
+    /// Bernstein control points of x(θ·s), s ∈ [0, 1] (convex-hull property; exact to the
+    /// rounding of the basis change, ~1e-16 of the coordinates).
+    pub fn hull_box_until(&self, theta: f64) -> Aabb {
+        let mut scale = 1.0;
+        let c: [Vec2; 5] = std::array::from_fn(|k| {
+            let ck = self.c[k] * scale;
+            scale *= theta;
+            ck
+        });
+        let mut lo = c[0];
+        let mut hi = c[0];
+        for d in 0..2 {
+            let a: [f64; 5] = std::array::from_fn(|k| c[k][d]);
+            for &v in Bernstein::from_power(&a).coefficients() {
+                lo[d] = lo[d].min(v);
+                hi[d] = hi[d].max(v);
+            }
+        }
+        Aabb::new(Point2::from(lo), Point2::from(hi))
     }
 }
 
@@ -160,6 +184,34 @@ pub fn chord_deviation_bound(
 
 #[cfg(test)]
 mod tests {
+    use parry2d_f64::bounding_volume::BoundingVolume;
+    #[test]
+    fn hull_box_holds_the_path_on_the_part_asked_for() {
+        let x = PathPolynomial {
+            c: [
+                Vec2::new(0.1, -0.2),
+                Vec2::new(0.5, 0.3),
+                Vec2::new(-0.7, 0.4),
+                Vec2::new(0.2, -0.9),
+                Vec2::new(0.3, 0.1),
+            ],
+        };
+        for theta in [1.0, 0.5, 0.1] {
+            // to the rounding of the basis change (the end point is a control point)
+            let b = x.hull_box_until(theta).loosened(1e-15);
+            for i in 0..=1000 {
+                let p = x.position(theta * i as f64 / 1000.0);
+                assert!(b.contains_local_point(&p), "θ ≤ {theta}: {p:?}");
+            }
+            // and it is the path's own box to within the hull's looseness: the ends are on it
+            let end = x.position(theta);
+            assert!(b.mins.x <= end.x && end.x <= b.maxs.x);
+        }
+        // On a short part the box is much smaller than the whole step's.
+        let (whole, part) = (x.hull_box_until(1.0), x.hull_box_until(0.1));
+        assert!(part.extents().norm() < 0.2 * whole.extents().norm());
+    }
+
     use super::*;
 
     /// For a parabola x = x₀ + v t + a t²/2 the largest deviation from the chord over a step

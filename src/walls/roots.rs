@@ -144,16 +144,18 @@ impl Bernstein {
         k
     }
 
-    /// p at t ∈ [0, 1] (de Casteljau).
+    /// p at t ∈ [0, 1] (de Casteljau). The degrees the contact search builds (1, 2, 4 for a
+    /// face, 2, 4, 8 for a disc) run with the degree a constant, so the triangle is unrolled; the
+    /// arithmetic and its order are the same for every degree.
+    #[inline]
     pub fn eval(&self, t: f64) -> f64 {
-        let mut w = self.b;
-        let s = 1.0 - t;
-        for k in 1..=self.n {
-            for j in 0..=self.n - k {
-                w[j] = s * w[j] + t * w[j + 1];
-            }
+        match self.n {
+            1 => casteljau::<1>(&self.b, t),
+            2 => casteljau::<2>(&self.b, t),
+            4 => casteljau::<4>(&self.b, t),
+            8 => casteljau::<8>(&self.b, t),
+            n => casteljau_n(&self.b, n, t),
         }
-        w[0]
     }
 
     /// The Bernstein form on [lo, hi] ⊆ [0, 1], rescaled to [0, 1] (two de Casteljau splits).
@@ -204,6 +206,25 @@ impl Bernstein {
         }
         (Self { b: l, n }, Self { b: r, n })
     }
+}
+
+/// de Casteljau's triangle of degree `N` at t: `w_j ← (1 − t) w_j + t w_{j+1}`, level by level.
+#[inline(always)]
+fn casteljau<const N: usize>(b: &[f64; N1], t: f64) -> f64 {
+    casteljau_n(b, N, t)
+}
+
+/// de Casteljau's triangle of degree `n` (≤ [`MAX_DEGREE`]) at t.
+#[inline(always)]
+fn casteljau_n(b: &[f64; N1], n: usize, t: f64) -> f64 {
+    let mut w = *b;
+    let s = 1.0 - t;
+    for k in 1..=n {
+        for j in 0..=n - k {
+            w[j] = s * w[j] + t * w[j + 1];
+        }
+    }
+    w[0]
 }
 
 /// What one sub-interval of the search gives.
