@@ -380,10 +380,10 @@ mod tests {
                 worst = worst.max((a - b).abs() / b);
             }
         }
-        // exp of a sum of two logarithms of size ≤ 28: each rounding of ln is magnified by
-        // the factor |ln| ≤ 28 at most, so a bound of 64 ulp is generous and still tight.
+        // exp of α ln err − β ln err_old (|α ln err| ≤ 4.5): the rounding of the sum is
+        // magnified by its size; 3.5 ulp is the worst seen here (glibc), 8 ulp the bound.
         assert!(
-            worst <= 64.0 * f64::EPSILON,
+            worst <= 8.0 * f64::EPSILON,
             "worst relative difference {worst:e}"
         );
         // The clamps: no error grows the step by FAC_MAX, a unit error shrinks it.
