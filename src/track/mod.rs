@@ -25,10 +25,10 @@ use crate::inject::ParticleInit;
 use crate::integrate::{Integrator, Rhs, Stats, Step};
 use crate::physics::{DynamicsVisitor, rest, with_dynamics};
 use crate::state::{ParticleState, Point2, StateVec, Vec2};
-use crate::walls::path::chord_deviation_bound;
 use crate::walls::{Contact, ContactRadius, PathPolynomial, PathSegment};
 use crate::world::World;
 
+mod exit;
 mod fate;
 mod limits;
 
@@ -385,7 +385,7 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
             .walls
             .first_contact(&path, self.contact_radius, self.tol);
         let theta_limit = contact.map_or(1.0, |c| c.theta);
-        match first_exit(self.world, &path, theta_limit) {
+        match exit::first_exit(self.world, &path, theta_limit) {
             Some((theta, side)) => Some(Event::Exit { theta, side }),
             None => contact.map(Event::Contact),
         }
@@ -528,96 +528,5 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
                 None
             },
         }
-    }
-}
-
-/// Number of samples of a step's path checked against the domain box before bisection.
-const EXIT_SAMPLES: usize = 8;
-
-/// First θ ∈ (0, `theta_limit`] at which the path leaves the domain box, found by sampling the
-/// dense output and bisecting to ~1e-12 of the step. (A path that leaves and re-enters between
-/// two of the samples within one step is not seen; the box is far from bodies in every shipped
-/// scene and steps are short against it.)
-fn first_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<(f64, Side)> {
-    if path_box_inside(world, path, theta_limit) {
-        return None;
-    }
-    let outside = |theta: f64| -> Option<Side> { side_outside(world, &path.position(theta)) };
-    let mut lo = 0.0;
-    for k in 1..=EXIT_SAMPLES {
-        let hi = theta_limit * k as f64 / EXIT_SAMPLES as f64;
-        if outside(hi).is_some() {
-            let (mut a, mut b) = (lo, hi);
-            for _ in 0..60 {
-                let m = 0.5 * (a + b);
-                if outside(m).is_some() {
-                    b = m;
-                } else {
-                    a = m;
-                }
-                if b - a < 1e-12 {
-                    break;
-                }
-            }
-            return outside(b).map(|s| (b, s));
-        }
-        lo = hi;
-    }
-    None
-}
-
-/// Whether the path provably stays strictly inside the domain box for θ ∈ [0, `theta_limit`]:
-/// the whole step's cheap test [`step_box_inside`] first (it holds for most steps), then, for
-/// a polynomial dense output, the box of its Bernstein control points on that part only
-/// ([`PathPolynomial::hull_box_until`]): a step cut short by a wall contact near the domain's
-/// edge (a channel) then needs no sampling.
-fn path_box_inside(world: &World, path: &StepPath<'_>, theta_limit: f64) -> bool {
-    if step_box_inside(world, path.0) {
-        return true;
-    }
-    match path.polynomial() {
-        Some(x) if x.is_finite() => {
-            let b = x.hull_box_until(theta_limit);
-            let d = &world.domain;
-            b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
-        }
-        _ => false,
-    }
-}
-
-/// Whether the whole step's path provably stays inside the domain box: the chord from y0 to y1
-/// loosened by [`chord_deviation_bound`] (exact for the polynomial dense outputs, see
-/// [`crate::walls::path`]) lies strictly inside. Costs one dense-output evaluation (the
-/// midpoint) instead of the [`EXIT_SAMPLES`] samples, for the steps far from the boundary.
-fn step_box_inside(world: &World, step: &Step) -> bool {
-    let h = step.h();
-    let (y0, y1) = (&step.y0, &step.y1);
-    let p0 = Point2::new(y0[0], y0[1]);
-    let p1 = Point2::new(y1[0], y1[1]);
-    let d0 = Vec2::new(y0[2], y0[3]) * h;
-    let d1 = Vec2::new(y1[2], y1[3]) * h;
-    let m = step.kinematics_at(0.5);
-    let pm = Point2::new(m[0], m[1]);
-    let dev = chord_deviation_bound(1.0, &p0, &p1, &d0, &d1, &pm);
-    let d = &world.domain;
-    // NaN anywhere makes every comparison false: not inside, the sampling decides.
-    p0.x.min(p1.x) - dev > d.min.x
-        && p0.x.max(p1.x) + dev < d.max.x
-        && p0.y.min(p1.y) - dev > d.min.y
-        && p0.y.max(p1.y) + dev < d.max.y
-}
-
-fn side_outside(world: &World, p: &Point2) -> Option<Side> {
-    let d = &world.domain;
-    if p.x < d.min.x {
-        Some(Side::XMin)
-    } else if p.x > d.max.x {
-        Some(Side::XMax)
-    } else if p.y < d.min.y {
-        Some(Side::YMin)
-    } else if p.y > d.max.y {
-        Some(Side::YMax)
-    } else {
-        None
     }
 }
