@@ -221,6 +221,33 @@ impl Step {
 }
 
 impl Step {
+    /// A bound on how far the position leaves the chord inside the step, per coordinate:
+    /// `|x_k(θ) − (y0_k + θ Δ_k)| ≤ d_k` for θ ∈ [0, 1] (m), from the dense output's own
+    /// coefficients (no evaluation). Dormand–Prince: the deviation is
+    /// `θ(1 − θ)(r3 + θ(r4 + (1 − θ) r5))`, and θ(1−θ) ≤ 1/4, θ²(1−θ) ≤ 4/27, θ²(1−θ)² ≤ 1/16
+    /// give `|r3|/4 + 4|r4|/27 + |r5|/16`; cubic Hermite: `θ(1−θ)((1−θ) a − θ b)` with
+    /// `a = h f0 − Δ`, `b = h f1 − Δ`, so `4(|a| + |b|)/27`. `None` for the exponential
+    /// integrator. Exact arithmetic; the callers leave room for rounding.
+    pub fn chord_deviation(&self) -> Option<[f64; 2]> {
+        let d = self.y1 - self.y0;
+        let h = self.h();
+        let mut out = [0.0; 2];
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = match self.dense {
+                Dense::Dopri { r3, r4, r5, .. } => {
+                    0.25 * r3[k].abs() + (4.0 / 27.0) * r4[k].abs() + 0.0625 * r5[k].abs()
+                }
+                Dense::Hermite { f0, f1, .. } => {
+                    (4.0 / 27.0) * ((h * f0[k] - d[k]).abs() + (h * f1[k] - d[k]).abs())
+                }
+                Dense::Exponential { .. } => return None,
+            };
+        }
+        Some(out)
+    }
+}
+
+impl Step {
     /// The position part of the dense output as power-basis coefficients in θ,
     /// `x(θ) = Σₖ c[k] θᵏ` (`[x, y]` per k, m), for the polynomial dense outputs:
     /// Dormand–Prince (degree 4: `y0 + θ(r2 + r3) + θ²(r4 + r5 − r3) − θ³(r4 + 2 r5) + θ⁴ r5`,
@@ -328,5 +355,81 @@ mod tests {
         }
         let e = Step::exponential(0.0, 1e-3, y0, y1, v(0.1), v(0.2), 5.0, 3.0);
         assert_eq!(e.position_polynomial(), None);
+    }
+
+    /// The chord-deviation bound holds at every θ (dense sampling), and with a single
+    /// coefficient it is the attained maximum (each factor's bound is its maximum).
+    #[test]
+    fn the_chord_deviation_bound_holds_and_is_attained_by_each_term() {
+        let v = |a: f64, b: f64| StateVec::new(a, b, 1.0, -2.0, 0.0);
+        let (y0, y1) = (v(0.3, -0.2), v(0.5, 0.1));
+        let z = v(0.0, 0.0);
+        // (step, whether one term alone makes each coordinate's deviation)
+        let mut steps = vec![
+            (
+                Step::dopri(
+                    0.0,
+                    1e-3,
+                    y0,
+                    y1,
+                    v(0.7, -0.25),
+                    v(-0.4, 0.7),
+                    v(0.25, -0.4),
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.1,
+                ),
+                false,
+            ),
+            (
+                Step::dopri(0.0, 1e-3, y0, y1, v(1.0, -2.0), z, z, 0.0, 0.0, 0.0, 0.1),
+                true,
+            ),
+            (
+                Step::dopri(0.0, 1e-3, y0, y1, z, v(1.0, -2.0), z, 0.0, 0.0, 0.0, 0.1),
+                true,
+            ),
+            (
+                Step::dopri(0.0, 1e-3, y0, y1, z, z, v(1.0, -2.0), 0.0, 0.0, 0.0, 0.1),
+                true,
+            ),
+            (
+                Step::hermite(0.0, 1e-3, y0, y1, v(700.0, -400.0), v(250.0, 900.0), 0.0),
+                false,
+            ),
+        ];
+        // Hermite with h f1 = Δ: only a = h f0 − Δ is left.
+        let d = y1 - y0;
+        steps.push((
+            Step::hermite(0.0, 1e-3, y0, y1, v(900.0, -300.0), d / 1e-3, 0.0),
+            true,
+        ));
+        for (s, single) in steps {
+            let dev = s.chord_deviation().expect("polynomial dense output");
+            let mut seen = [0.0f64; 2];
+            for i in 0..=6000 {
+                let t = i as f64 / 6000.0;
+                let y = s.kinematics_at(t);
+                for k in 0..2 {
+                    let chord = s.y0[k] + t * (s.y1[k] - s.y0[k]);
+                    let e = (y[k] - chord).abs();
+                    assert!(e <= dev[k] * (1.0 + 1e-12) + 1e-15, "θ = {t}, k = {k}");
+                    seen[k] = seen[k].max(e);
+                }
+            }
+            if single {
+                for k in 0..2 {
+                    assert!(
+                        seen[k] >= 0.999 * dev[k],
+                        "k = {k}: {} of {}",
+                        seen[k],
+                        dev[k]
+                    );
+                }
+            }
+        }
+        let e = Step::exponential(0.0, 1e-3, y0, y1, v(0.1, 0.0), v(0.2, 0.0), 5.0, 3.0);
+        assert_eq!(e.chord_deviation(), None);
     }
 }

@@ -129,25 +129,34 @@ fn path_box_inside(world: &World, path: &StepPath<'_>, theta_limit: f64) -> bool
 }
 
 /// Whether the whole step's path provably stays inside the domain box: the chord from y0 to y1
-/// loosened by [`chord_deviation_bound`] (exact for the polynomial dense outputs, see
-/// [`crate::walls::path`]) lies strictly inside. Costs one dense-output evaluation (the
-/// midpoint) instead of the [`EXIT_SAMPLES`] samples, for the steps far from the boundary.
+/// loosened per coordinate by the dense output's own deviation bound
+/// ([`Step::chord_deviation`], a few operations) — or, for the exponential integrator, by
+/// [`chord_deviation_bound`] (one dense-output evaluation) — lies strictly inside, with room
+/// for the rounding of the dense output (4 ulp of the coordinates).
 fn step_box_inside(world: &World, step: &Step) -> bool {
-    let h = step.h();
     let (y0, y1) = (&step.y0, &step.y1);
-    let p0 = Point2::new(y0[0], y0[1]);
-    let p1 = Point2::new(y1[0], y1[1]);
-    let d0 = Vec2::new(y0[2], y0[3]) * h;
-    let d1 = Vec2::new(y1[2], y1[3]) * h;
-    let m = step.kinematics_at(0.5);
-    let pm = Point2::new(m[0], m[1]);
-    let dev = chord_deviation_bound(1.0, &p0, &p1, &d0, &d1, &pm);
+    let dev = match step.chord_deviation() {
+        Some(d) => d,
+        None => {
+            let h = step.h();
+            let p0 = Point2::new(y0[0], y0[1]);
+            let p1 = Point2::new(y1[0], y1[1]);
+            let d0 = Vec2::new(y0[2], y0[3]) * h;
+            let d1 = Vec2::new(y1[2], y1[3]) * h;
+            let m = step.kinematics_at(0.5);
+            let pm = Point2::new(m[0], m[1]);
+            let b = chord_deviation_bound(1.0, &p0, &p1, &d0, &d1, &pm);
+            [b, b]
+        }
+    };
     let d = &world.domain;
-    // NaN anywhere makes every comparison false: not inside, the sampling decides.
-    p0.x.min(p1.x) - dev > d.min.x
-        && p0.x.max(p1.x) + dev < d.max.x
-        && p0.y.min(p1.y) - dev > d.min.y
-        && p0.y.max(p1.y) + dev < d.max.y
+    let (lo, hi) = ([d.min.x, d.min.y], [d.max.x, d.max.y]);
+    // NaN anywhere makes every comparison false: not inside, the search decides.
+    (0..2).all(|k| {
+        let (a, b) = (y0[k].min(y1[k]), y0[k].max(y1[k]));
+        let room = dev[k] + 4.0 * f64::EPSILON * (a.abs().max(b.abs()) + dev[k]);
+        a - room > lo[k] && b + room < hi[k]
+    })
 }
 
 fn side_outside(world: &World, p: &Point2) -> Option<Side> {
