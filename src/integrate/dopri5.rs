@@ -165,30 +165,57 @@ fn lawson_factors(z: f64) -> ([f64; 7], [f64; 7]) {
 /// `ω_i = e^{−z c_i} (ω0 + h Σ_j a_ij e^{z c_j} κ_j)` with the factors `dn = e^{−z c}`,
 /// `up = e^{z c}`; otherwise term by term, `ω_i = e^{−z c_i} ω0 + h Σ_j a_ij e^{−z (c_i − c_j)} κ_j`.
 /// A constant parameter, so the common factored step carries no trace of the other form.
+///
+/// The factors are worked out when first needed: while ω0 and every κ_j so far are zero (a
+/// particle without spin in a flow without vorticity, such as S2's before its impact), every
+/// spin stage is exactly zero whatever the factors, and the five `exp` calls are skipped; the
+/// results are the same bits either way.
 struct Lawson<const FACTORED: bool> {
     z: f64,
     lam_w: f64,
+    /// Whether `dn` and `up` hold the factors (else ones, multiplying zeros only).
+    ready: bool,
     dn: [f64; 7],
     up: [f64; 7],
 }
 
 impl<const FACTORED: bool> Lawson<FACTORED> {
     #[inline(always)]
-    fn new(lam_w: f64, h: f64) -> Self {
-        let z = lam_w * h;
-        let (dn, up) = if FACTORED {
-            lawson_factors(z)
-        } else {
-            ([1.0; 7], [1.0; 7])
+    fn new(lam_w: f64, h: f64, w0: f64) -> Self {
+        let mut l = Self {
+            z: lam_w * h,
+            lam_w,
+            ready: false,
+            dn: [1.0; 7],
+            up: [1.0; 7],
         };
-        Self { z, lam_w, dn, up }
+        if w0 != 0.0 {
+            l.prepare();
+        }
+        l
+    }
+
+    /// Fill the factors (factored form only).
+    #[inline(always)]
+    fn prepare(&mut self) {
+        if FACTORED && !self.ready {
+            (self.dn, self.up) = lawson_factors(self.z);
+            self.ready = true;
+        }
     }
 
     /// κ_j = dω/dt + λ_ω ω at stage j; in the factored form already times e^{z c_j}.
     #[inline(always)]
-    fn kappa(&self, j: usize, dw: f64, w: f64) -> f64 {
+    fn kappa(&mut self, j: usize, dw: f64, w: f64) -> f64 {
         let kj = dw + self.lam_w * w;
-        if FACTORED { self.up[j] * kj } else { kj }
+        if FACTORED {
+            if kj != 0.0 {
+                self.prepare();
+            }
+            self.up[j] * kj
+        } else {
+            kj
+        }
     }
 
     /// Weight of κ_j in the spin of stage i (c_i: node i, or 1 for the error estimate).
@@ -264,7 +291,7 @@ pub(super) fn step<R: Rhs>(
             t,
             y0,
             f0,
-            &Lawson::<true>::new(lam_w, h),
+            &mut Lawson::<true>::new(lam_w, h, y0[4]),
             h,
             t1,
             rtol,
@@ -276,7 +303,7 @@ pub(super) fn step<R: Rhs>(
             t,
             y0,
             f0,
-            &Lawson::<false>::new(lam_w, h),
+            &mut Lawson::<false>::new(lam_w, h, y0[4]),
             h,
             t1,
             rtol,
@@ -292,7 +319,7 @@ fn trial<R: Rhs, const FACTORED: bool>(
     t: f64,
     y0: &StateVec,
     f0: &StateVec,
-    lawson: &Lawson<FACTORED>,
+    lawson: &mut Lawson<FACTORED>,
     h: f64,
     t1: f64,
     rtol: f64,
@@ -425,7 +452,7 @@ mod tests {
                         0.0,
                         &y0,
                         &f0,
-                        &Lawson::<true>::new(lam_w, h),
+                        &mut Lawson::<true>::new(lam_w, h, y0[4]),
                         h,
                         h,
                         1e-6,
@@ -437,7 +464,7 @@ mod tests {
                         0.0,
                         &y0,
                         &f0,
-                        &Lawson::<false>::new(lam_w, h),
+                        &mut Lawson::<false>::new(lam_w, h, y0[4]),
                         h,
                         h,
                         1e-6,
