@@ -199,24 +199,32 @@ impl Step {
         } else {
             theta.clamp(0.0, 1.0)
         };
-        let y = if th == 0.0 || th == 1.0 {
-            if th == 0.0 { self.y0 } else { self.y1 }
-        } else {
-            let h = self.h();
-            match self.dense {
-                Dense::Hermite { f0, f1, .. } => {
-                    let (h00, h10, h01, h11) = hermite_basis(th);
-                    h00 * self.y0 + (h10 * h) * f0 + h01 * self.y1 + (h11 * h) * f1
-                }
-                Dense::Dopri { r3, r4, r5, .. } => {
-                    let s1 = 1.0 - th;
-                    let r2 = self.y1 - self.y0;
-                    self.y0 + th * (r2 + s1 * (r3 + th * (r4 + s1 * r5)))
-                }
-                Dense::Exponential { .. } => self.at(th),
+        let (y0, y1) = (&self.y0, &self.y1);
+        if th == 0.0 || th == 1.0 {
+            let y = if th == 0.0 { y0 } else { y1 };
+            return [y[0], y[1], y[2], y[3]];
+        }
+        let h = self.h();
+        // Component by component, the same operations in the same order as `at` (so the same
+        // bits), without the spin.
+        match self.dense {
+            Dense::Hermite { f0, f1, .. } => {
+                let (h00, h10, h01, h11) = hermite_basis(th);
+                let (a, b) = (h10 * h, h11 * h);
+                std::array::from_fn(|k| h00 * y0[k] + a * f0[k] + h01 * y1[k] + b * f1[k])
             }
-        };
-        [y[0], y[1], y[2], y[3]]
+            Dense::Dopri { r3, r4, r5, .. } => {
+                let s1 = 1.0 - th;
+                std::array::from_fn(|k| {
+                    let r2 = y1[k] - y0[k];
+                    y0[k] + th * (r2 + s1 * (r3[k] + th * (r4[k] + s1 * r5[k])))
+                })
+            }
+            Dense::Exponential { .. } => {
+                let y = self.at(th);
+                [y[0], y[1], y[2], y[3]]
+            }
+        }
     }
 }
 
