@@ -154,14 +154,16 @@ impl WorkPrecision {
                 .draw_series(DashedLineSeries::new(vec![(x0, cv), (x1, cv)], 6, 5, grey))?
                 .label(&self.check_label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+            // The panel's only labelled series: without it there is no legend box to draw
+            // (an empty one was drawn on the η panel, which has no reference line).
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerLeft)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()?;
         Ok(())
     }
 }
