@@ -616,7 +616,10 @@ impl PathBox {
 
 impl ChordWalk<'_> {
     fn theta(&self, k: usize) -> f64 {
-        self.theta_end * k as f64 / self.n as f64
+        // k ≤ n ≤ 100 000 (`accumulate` clamps n): from u32 each conversion is one instruction
+        // instead of the unsigned 64-bit sequence, and exact either way (the same value).
+        debug_assert!(self.n <= u32::MAX as usize);
+        self.theta_end * f64::from(k as u32) / f64::from(self.n as u32)
     }
 
     fn point(&self, k: usize) -> [f64; 4] {
