@@ -226,9 +226,7 @@ impl Step {
             }
         }
     }
-}
 
-impl Step {
     /// A bound on how far the position leaves the chord inside the step, per coordinate:
     /// `|x_k(θ) − (y0_k + θ Δ_k)| ≤ d_k` for θ ∈ [0, 1] (m), from the dense output's own
     /// coefficients (no evaluation). Dormand–Prince: the deviation is

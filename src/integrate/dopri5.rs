@@ -218,7 +218,8 @@ impl<const FACTORED: bool> Lawson<FACTORED> {
         }
     }
 
-    /// Weight of κ_j in the spin of stage i (c_i: node i, or 1 for the error estimate).
+    /// Weight of κ_j in the spin of stage i (c_i: node i, or 1 for the error estimate): exactly
+    /// 1 in the factored form, so multiplying by it changes no bits there.
     #[inline(always)]
     fn weight(&self, ci: f64, j: usize) -> f64 {
         if FACTORED {
@@ -256,11 +257,7 @@ fn stage<const I: usize, const FACTORED: bool>(
     for j in 0..I {
         if A[I][j] != 0.0 {
             yi += (h * A[I][j]) * k[j];
-            wi += if FACTORED {
-                h * A[I][j] * q[j]
-            } else {
-                h * A[I][j] * lawson.weight(C[I], j) * q[j]
-            };
+            wi += h * A[I][j] * lawson.weight(C[I], j) * q[j];
         }
     }
     yi[4] = lawson.close(I, wi);
@@ -286,29 +283,9 @@ pub(super) fn step<R: Rhs>(
     atol: &StateVec,
 ) -> Trial {
     if lam_w * h <= FACTORED_Z_MAX {
-        trial(
-            rhs,
-            t,
-            y0,
-            f0,
-            &mut Lawson::<true>::new(lam_w, h, y0[4]),
-            h,
-            t1,
-            rtol,
-            atol,
-        )
+        trial::<R, true>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol)
     } else {
-        trial(
-            rhs,
-            t,
-            y0,
-            f0,
-            &mut Lawson::<false>::new(lam_w, h, y0[4]),
-            h,
-            t1,
-            rtol,
-            atol,
-        )
+        trial::<R, false>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol)
     }
 }
 
@@ -319,12 +296,13 @@ fn trial<R: Rhs, const FACTORED: bool>(
     t: f64,
     y0: &StateVec,
     f0: &StateVec,
-    lawson: &mut Lawson<FACTORED>,
+    lam_w: f64,
     h: f64,
     t1: f64,
     rtol: f64,
     atol: &StateVec,
 ) -> Trial {
+    let lawson = &mut Lawson::<FACTORED>::new(lam_w, h, y0[4]);
     let mut k = [StateVec::zeros(); 7];
     let mut q = [0.0; 7];
     k[0] = *f0;
@@ -353,11 +331,7 @@ fn trial<R: Rhs, const FACTORED: bool>(
     for j in 0..7 {
         if E[j] != 0.0 {
             e += (h * E[j]) * k[j];
-            ew += if FACTORED {
-                h * E[j] * q[j]
-            } else {
-                h * E[j] * lawson.weight(1.0, j) * q[j]
-            };
+            ew += h * E[j] * lawson.weight(1.0, j) * q[j];
         }
         if D[j] != 0.0 {
             r5 += (h * D[j]) * k[j];
@@ -373,7 +347,7 @@ fn trial<R: Rhs, const FACTORED: bool>(
     let r2 = y1 - y0;
     let r3 = h * f0 - r2;
     let r4 = r2 - h * f1 - r3;
-    let step = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lawson.lam_w, err);
+    let step = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lam_w, err);
     Trial {
         step,
         err,
@@ -445,34 +419,8 @@ mod tests {
         for (lam_w, h) in [(0.0, 0.1), (1.0, 0.1), (50.0, 0.1), (4000.0, 0.1)] {
             let rhs = Linear { lam_w };
             let f0 = rhs.eval(0.0, &y0);
-            let run = |factored: bool| {
-                if factored {
-                    trial(
-                        &rhs,
-                        0.0,
-                        &y0,
-                        &f0,
-                        &mut Lawson::<true>::new(lam_w, h, y0[4]),
-                        h,
-                        h,
-                        1e-6,
-                        &atol,
-                    )
-                } else {
-                    trial(
-                        &rhs,
-                        0.0,
-                        &y0,
-                        &f0,
-                        &mut Lawson::<false>::new(lam_w, h, y0[4]),
-                        h,
-                        h,
-                        1e-6,
-                        &atol,
-                    )
-                }
-            };
-            let (a, b) = (run(true), run(false));
+            let a = trial::<_, true>(&rhs, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol);
+            let b = trial::<_, false>(&rhs, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol);
             for i in 0..5 {
                 let scale = a.step.y1[i].abs().max(1e-300);
                 assert!(

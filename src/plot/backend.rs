@@ -66,6 +66,26 @@ pub const SVG_ONLY: &[Format] = &[Format::Svg];
 /// What drawing on backend `DB` can fail with.
 pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
+/// The legend box of the labelled series of `chart`, as every chart of the crate draws it:
+/// at `position`, white at 90 % over the plot, a black border, sans-serif of `font_px`.
+pub fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font_px: u32,
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_px))
+        .draw()
+}
+
 /// A figure: its formats, its size, and how it is drawn on any plotters backend.
 pub trait Figure {
     /// The formats this figure can be written in.

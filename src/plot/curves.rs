@@ -10,7 +10,7 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
-use super::backend::{DrawResult, Figure, Format, SVG_ONLY};
+use super::backend::{DrawResult, Figure, Format, SVG_ONLY, draw_legend};
 use super::colour::{BLUE, GREEN, GRID_LINE, RED};
 use crate::impact::{ImpactModel, Material, alpha_limit, alpha_of_kappa, collide};
 use crate::state::Vec2;
@@ -366,13 +366,7 @@ impl LineChart {
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], label_style));
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 15)?;
         Ok(())
     }
 }

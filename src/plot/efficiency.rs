@@ -7,7 +7,7 @@ use plotters::coord::combinators::LogCoord;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::backend::{DrawResult, Figure, Format, SVG_ONLY};
+use super::backend::{DrawResult, Figure, Format, SVG_ONLY, draw_legend};
 use super::colour::{BLUE, GRID_LINE, ORANGE, RED};
 
 /// The figure's data. The analytic curves are given as functions, sampled over the plotted
@@ -91,13 +91,7 @@ impl Figure for EfficiencyFigure {
             .legend(move |(x, y)| {
                 Cross::new((x + 10, y), 5, ShapeStyle::from(&RED).stroke_width(2))
             });
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 14)?;
         Ok(())
     }
 }

@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::backend::{DrawResult, Figure, Format, SVG_ONLY};
+use super::backend::{DrawResult, Figure, Format, SVG_ONLY, draw_legend};
 use super::colour::GRID_LINE;
 
 /// The diagram's data: up to four panels in a 2 × 2 layout under a title and one legend.
@@ -156,13 +156,7 @@ impl WorkPrecision {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
             // The panel's only labelled series: without it there is no legend box to draw
             // (an empty one was drawn on the η panel, which has no reference line).
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 13))
-                .draw()?;
+            draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, 13)?;
         }
         Ok(())
     }

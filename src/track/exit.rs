@@ -13,7 +13,7 @@ use crate::world::{Domain, World};
 const EXIT_SAMPLES: usize = 8;
 
 /// First θ ∈ (0, `theta_limit`] at which the path leaves the domain box. A step that provably
-/// stays inside ([`path_box_inside`]) costs one test; otherwise a polynomial dense output gets
+/// stays inside ([`step_box_inside`], then [`hull_inside`]) costs one or two tests; otherwise a polynomial dense output gets
 /// the first root of each side's distance ([`polynomial_exit`]), and any other path (or a start
 /// exactly on a side) is sampled ([`sampled_exit`]).
 pub(super) fn first_exit(
@@ -21,13 +21,17 @@ pub(super) fn first_exit(
     path: &StepPath<'_>,
     theta_limit: f64,
 ) -> Option<(f64, Side)> {
-    if path_box_inside(world, path, theta_limit) {
+    if step_box_inside(world, path.0) {
         return None;
     }
-    if let Some(x) = path.polynomial().filter(PathPolynomial::is_finite)
-        && let Some(exit) = polynomial_exit(&world.domain, &x, theta_limit)
-    {
-        return exit;
+    // The dense output's polynomial, built once for both the hull test and the roots.
+    if let Some(x) = path.polynomial().filter(PathPolynomial::is_finite) {
+        if hull_inside(&world.domain, &x, theta_limit) {
+            return None;
+        }
+        if let Some(exit) = polynomial_exit(&world.domain, &x, theta_limit) {
+            return exit;
+        }
     }
     sampled_exit(world, path, theta_limit)
 }
@@ -49,12 +53,7 @@ pub(super) fn polynomial_exit(
 ) -> Option<Option<(f64, Side)>> {
     let size = (domain.max - domain.min).max();
     let kappa = [EXIT_GRAZE_REL * size];
-    let mut scaled = x.c;
-    let mut scale = 1.0;
-    for c in scaled.iter_mut() {
-        *c *= scale;
-        scale *= theta_limit;
-    }
+    let scaled = x.until(theta_limit).c;
     let sides = [
         (Side::XMin, 0, domain.min.x, 1.0),
         (Side::XMax, 0, domain.max.x, -1.0),
@@ -109,23 +108,14 @@ fn sampled_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<
     None
 }
 
-/// Whether the path provably stays strictly inside the domain box for θ ∈ [0, `theta_limit`]:
-/// the whole step's cheap test [`step_box_inside`] first (it holds for most steps), then, for
-/// a polynomial dense output, the box of its Bernstein control points on that part only
-/// ([`PathPolynomial::hull_box_until`]): a step cut short by a wall contact near the domain's
-/// edge (a channel) then needs no sampling.
-fn path_box_inside(world: &World, path: &StepPath<'_>, theta_limit: f64) -> bool {
-    if step_box_inside(world, path.0) {
-        return true;
-    }
-    match path.polynomial() {
-        Some(x) if x.is_finite() => {
-            let b = x.hull_box_until(theta_limit);
-            let d = &world.domain;
-            b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
-        }
-        _ => false,
-    }
+/// Whether the polynomial path provably stays strictly inside the domain box for
+/// θ ∈ [0, `theta_limit`]: the box of its Bernstein control points on that part only
+/// ([`PathPolynomial::hull_box_until`]). It is asked when the whole step's test
+/// [`step_box_inside`] fails, so that a step cut short by a wall contact near the domain's edge
+/// (a channel) needs no root search.
+fn hull_inside(d: &Domain, x: &PathPolynomial, theta_limit: f64) -> bool {
+    let b = x.hull_box_until(theta_limit);
+    b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
 }
 
 /// Whether the whole step's path provably stays inside the domain box: the chord from y0 to y1

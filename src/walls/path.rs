@@ -63,16 +63,24 @@ impl PathPolynomial {
         self.c.iter().all(|v| v.x.is_finite() && v.y.is_finite())
     }
 
+    /// The path on θ ∈ [0, `theta`] as a polynomial in s ∈ [0, 1]: x(θ·s), coefficient k
+    /// times θᵏ.
+    pub fn until(&self, theta: f64) -> PathPolynomial {
+        let mut scale = 1.0;
+        PathPolynomial {
+            c: std::array::from_fn(|k| {
+                let ck = self.c[k] * scale;
+                scale *= theta;
+                ck
+            }),
+        }
+    }
+
     /// A box holding the path on θ ∈ [0, `theta`] (0 < θ ≤ 1): the bounding box of the
     /// Bernstein control points of x(θ·s), s ∈ [0, 1] (convex-hull property; exact to the
     /// rounding of the basis change, ~1e-16 of the coordinates).
     pub fn hull_box_until(&self, theta: f64) -> Aabb {
-        let mut scale = 1.0;
-        let c: [Vec2; 5] = std::array::from_fn(|k| {
-            let ck = self.c[k] * scale;
-            scale *= theta;
-            ck
-        });
+        let c = self.until(theta).c;
         let mut lo = c[0];
         let mut hi = c[0];
         for d in 0..2 {
@@ -184,7 +192,9 @@ pub fn chord_deviation_bound(
 
 #[cfg(test)]
 mod tests {
+    use super::*;
     use parry2d_f64::bounding_volume::BoundingVolume;
+
     #[test]
     fn hull_box_holds_the_path_on_the_part_asked_for() {
         let x = PathPolynomial {
@@ -211,8 +221,6 @@ mod tests {
         let (whole, part) = (x.hull_box_until(1.0), x.hull_box_until(0.1));
         assert!(part.extents().norm() < 0.2 * whole.extents().norm());
     }
-
-    use super::*;
 
     /// For a parabola x = x₀ + v t + a t²/2 the largest deviation from the chord over a step
     /// of length T is |a⊥| T²/8 (at the middle). The bound must cover it and be within the

@@ -50,7 +50,12 @@ fn shuffle(bytes: &[u8], size: usize, out: &mut Vec<u8>) {
     }
     let n = bytes.len() / size;
     out.resize(bytes.len(), 0);
-    shuffle_padded(&bytes[..n * size], size, n, &mut out[..n * size]);
+    // Byte by byte, the filter's definition: the reference the gathers are tested against.
+    for j in 0..size {
+        for i in 0..n {
+            out[j * n + i] = bytes[i * size + j];
+        }
+    }
     // Bytes past whole elements stay in place (there are none for whole rows).
     out[n * size..].copy_from_slice(&bytes[n * size..]);
 }

@@ -241,8 +241,8 @@ fn write_contents(
     let types = create_resizable::<u8>(&root, "Types", 1, p)?;
     let offsets = create_resizable::<i64>(&root, "Offsets", 1, p)?;
     let connectivity = create_resizable::<i64>(&root, "Connectivity", 1, p)?;
-    let mut tails: [Tail; 3] = Default::default();
-    append_rows(&offsets, 0, &[0i64], 1, p, &mut tails[2])?;
+    let (mut conn_tail, mut types_tail, mut offsets_tail) = <(Tail, Tail, Tail)>::default();
+    append_rows(&offsets, 0, &[0i64], 1, p, &mut offsets_tail)?;
     let block = rows_per_block(s.nx);
     for j0 in (0..s.ny).step_by(block) {
         let rows = j0..(j0 + block).min(s.ny);
@@ -251,10 +251,10 @@ fn write_contents(
         let conn: Vec<i64> = rows
             .flat_map(|j| (0..s.nx).flat_map(move |i| s.corners(i, j)))
             .collect();
-        append_rows(&connectivity, 4 * c0, &conn, 1, p, &mut tails[0])?;
-        append_rows(&types, c0, &vec![VTK_QUAD; cells], 1, p, &mut tails[1])?;
+        append_rows(&connectivity, 4 * c0, &conn, 1, p, &mut conn_tail)?;
+        append_rows(&types, c0, &vec![VTK_QUAD; cells], 1, p, &mut types_tail)?;
         let off: Vec<i64> = (c0 + 1..=c0 + cells).map(|c| 4 * c as i64).collect();
-        append_rows(&offsets, c0 + 1, &off, 1, p, &mut tails[2])?;
+        append_rows(&offsets, c0 + 1, &off, 1, p, &mut offsets_tail)?;
     }
     let cd = root.group("CellData").ctx(p, || "open CellData".into())?;
     for a in arrays {

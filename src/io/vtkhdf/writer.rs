@@ -28,9 +28,32 @@ struct UgDatasets {
     connectivity: Dataset,
     point_arrays: Vec<Dataset>,
     cell_arrays: Vec<Dataset>,
-    /// The partly filled last chunk of each growing dataset as last written: points,
-    /// connectivity, types, offsets, then the point arrays and the cell arrays.
-    tails: Vec<Tail>,
+    /// The partly filled last chunk of each growing dataset as last written.
+    tails: UgTails,
+}
+
+/// A [`Tail`] per growing dataset of [`UgDatasets`], named as they are.
+struct UgTails {
+    points: Tail,
+    types: Tail,
+    offsets: Tail,
+    connectivity: Tail,
+    point_arrays: Vec<Tail>,
+    cell_arrays: Vec<Tail>,
+}
+
+impl UgTails {
+    fn new(layout: &GridLayout) -> Self {
+        let none = |n: usize| (0..n).map(|_| Tail::default()).collect();
+        Self {
+            points: Tail::default(),
+            types: Tail::default(),
+            offsets: Tail::default(),
+            connectivity: Tail::default(),
+            point_arrays: none(layout.point_arrays.len()),
+            cell_arrays: none(layout.cell_arrays.len()),
+        }
+    }
 }
 
 /// Streaming writer of a VTKHDF 1.0 `UnstructuredGrid` file (one partition).
@@ -136,10 +159,8 @@ impl UnstructuredGridWriter {
         let points = create_resizable::<f64>(&root, "Points", 3, p)?;
         let types = create_resizable::<u8>(&root, "Types", 1, p)?;
         let offsets = create_resizable::<i64>(&root, "Offsets", 1, p)?;
-        let mut tails: Vec<Tail> = (0..4 + layout.point_arrays.len() + layout.cell_arrays.len())
-            .map(|_| Tail::default())
-            .collect();
-        append_rows(&offsets, 0, &[0i64], 1, p, &mut tails[3])?;
+        let mut tails = UgTails::new(layout);
+        append_rows(&offsets, 0, &[0i64], 1, p, &mut tails.offsets)?;
         let connectivity = create_resizable::<i64>(&root, "Connectivity", 1, p)?;
         let pd = root.group("PointData").ctx(p, || "open PointData".into())?;
         let cd = root.group("CellData").ctx(p, || "open CellData".into())?;
@@ -363,11 +384,11 @@ fn write_batch(
 ) -> Result<(), IoError> {
     let t = &mut ds.tails;
     let flat: Vec<f64> = b.points.iter().flat_map(|q| [q.x, q.y, 0.0]).collect();
-    append_rows(&ds.points, np0, &flat, 3, p, &mut t[0])?;
+    append_rows(&ds.points, np0, &flat, 3, p, &mut t.points)?;
     let conn: Vec<i64> = (np0..np0 + b.n_points()).map(|i| i as i64).collect();
-    append_rows(&ds.connectivity, np0, &conn, 1, p, &mut t[1])?;
+    append_rows(&ds.connectivity, np0, &conn, 1, p, &mut t.connectivity)?;
     let types: Vec<u8> = b.cell_types.iter().map(|t| t.code()).collect();
-    append_rows(&ds.types, nc0, &types, 1, p, &mut t[2])?;
+    append_rows(&ds.types, nc0, &types, 1, p, &mut t.types)?;
     let offsets: Vec<i64> = b
         .cell_sizes
         .iter()
@@ -377,11 +398,22 @@ fn write_batch(
         })
         .collect();
     // Offsets has n_cells + 1 rows (the leading 0).
-    append_rows(&ds.offsets, nc0 + 1, &offsets, 1, p, &mut t[3])?;
-    let (tp, tc) = t[4..].split_at_mut(l.point_arrays.len());
+    append_rows(&ds.offsets, nc0 + 1, &offsets, 1, p, &mut t.offsets)?;
     let groups = [
-        (&l.point_arrays, &b.point_data, &ds.point_arrays, np0, tp),
-        (&l.cell_arrays, &b.cell_data, &ds.cell_arrays, nc0, tc),
+        (
+            &l.point_arrays,
+            &b.point_data,
+            &ds.point_arrays,
+            np0,
+            &mut t.point_arrays,
+        ),
+        (
+            &l.cell_arrays,
+            &b.cell_data,
+            &ds.cell_arrays,
+            nc0,
+            &mut t.cell_arrays,
+        ),
     ];
     for (specs, cols, datasets, old, tails) in groups {
         for (((spec, col), d), tail) in specs.iter().zip(cols).zip(datasets).zip(tails) {
