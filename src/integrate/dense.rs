@@ -1,6 +1,7 @@
 //! One accepted step and its dense output (heap-free, `Copy`).
 
 use super::exponential::flow;
+use crate::fastmath;
 use crate::state::StateVec;
 
 #[derive(Clone, Copy, Debug)]
@@ -303,14 +304,15 @@ fn hermite_basis(th: f64) -> (f64, f64, f64, f64) {
 }
 
 /// Spin inside a Lawson step (see the module docs of `integrate`): Hermite on
-/// `ω̃ = e^{λs} ω` for z = λh ≤ 1, the exponential blend for stiffer steps.
+/// `ω̃ = e^{λs} ω` for z = λh ≤ 1 ([`fastmath`]'s exp, ≤ 1 ulp), the exponential blend for
+/// stiffer steps.
 #[inline]
 fn spin(w0: f64, w1: f64, g0: f64, g1: f64, lam: f64, h: f64, th: f64) -> f64 {
     let z = lam * h;
     let (h00, h10, h01, h11) = hermite_basis(th);
     if z <= 1.0 {
-        let a = (-z * th).exp();
-        let b = (z * (1.0 - th)).exp();
+        let a = fastmath::exp(-z * th);
+        let b = fastmath::exp(z * (1.0 - th));
         a * (h00 * w0 + h10 * (h * g0 + z * w0)) + b * (h01 * w1 + h11 * (h * g1 + z * w1))
     } else {
         let e1 = (-z).exp();

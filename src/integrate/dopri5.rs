@@ -4,6 +4,7 @@
 
 use super::explicit::decay;
 use super::{Rhs, Step, all_finite};
+use crate::fastmath;
 use crate::state::StateVec;
 
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -121,12 +122,14 @@ pub(super) fn initial_step<R: Rhs>(
 }
 
 /// Step factor after an accepted step (PI control, Hairer's constants):
-/// `h / clamp(err^{α} err_old^{−β} / SAFE)`, α = 0.2 − 0.75 β. The power quotient is taken as one
-/// `exp(α ln err − β ln err_old)` (two cheap calls instead of two `pow`); it differs from the
-/// quotient of the two powers by a few ulp, which moves the next step size by as much — far
-/// inside the controller's own safety factor.
-pub(super) fn next_step_accepted(h: f64, err: f64, err_old: f64) -> f64 {
-    let quotient = (EXPO1 * err.ln() - BETA * err_old.ln()).exp();
+/// `h / clamp(err^{α} err_old^{−β} / SAFE)`, α = 0.2 − 0.75 β, given `ln_err` = ln err and
+/// `ln_err_old` = ln err_old (the caller keeps the logarithm of the error from one step to the
+/// next, so each step takes one ln). The power quotient is taken as one
+/// `exp(α ln err − β ln err_old)` with [`fastmath`]'s exp and ln (≤ 1 ulp each) instead of two
+/// `pow`; it differs from the quotient of the two powers by a few ulp (test below), which moves
+/// the next step size by as much — far inside the controller's own safety factor.
+pub(super) fn next_step_accepted(h: f64, ln_err: f64, ln_err_old: f64) -> f64 {
+    let quotient = fastmath::exp(EXPO1 * ln_err - BETA * ln_err_old);
     let fac = (quotient / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
     h / fac
 }
@@ -145,14 +148,15 @@ pub(super) fn next_step_rejected(h: f64, err: f64) -> f64 {
 const FACTORED_Z_MAX: f64 = 500.0;
 
 /// `(e^{−z c_i}, e^{z c_i})` for the seven nodes (e^{∓z·0} = 1 exactly; c_6 = c_7 = 1 share one
-/// exp): five exp calls and five divisions instead of one exp per nonzero tableau entry.
+/// exp): five exp calls ([`fastmath`]'s, ≤ 1 ulp, inlined) and five divisions instead of one exp
+/// per nonzero tableau entry.
 #[inline]
 fn lawson_factors(z: f64) -> ([f64; 7], [f64; 7]) {
     let mut dn = [1.0; 7];
     let mut up = [1.0; 7];
     if z != 0.0 {
         for i in 1..6 {
-            up[i] = (z * C[i]).exp();
+            up[i] = fastmath::exp(z * C[i]);
             dn[i] = 1.0 / up[i];
         }
         up[6] = up[5];
@@ -376,20 +380,24 @@ mod tests {
             let err = 10f64.powf(-12.0 + 12.0 * f64::from(i) / 400.0);
             for k in 0..=40 {
                 let err_old = 10f64.powf(-4.0 + 4.0 * f64::from(k) / 40.0);
-                let a = next_step_accepted(1.0, err, err_old);
+                let a = next_step_accepted(1.0, fastmath::ln(err), fastmath::ln(err_old));
                 let b = with_powers(1.0, err, err_old);
                 worst = worst.max((a - b).abs() / b);
             }
         }
         // exp of α ln err − β ln err_old (|α ln err| ≤ 4.5): the rounding of the sum is
-        // magnified by its size; 3.5 ulp is the worst seen here (glibc), 8 ulp the bound.
+        // magnified by its size; 8 ulp is the bound.
         assert!(
             worst <= 8.0 * f64::EPSILON,
             "worst relative difference {worst:e}"
         );
         // The clamps: no error grows the step by FAC_MAX, a unit error shrinks it.
-        assert_eq!(next_step_accepted(1.0, 0.0, 1e-4), FAC_MAX);
-        assert!(next_step_accepted(1.0, 1.0, 1e-4) < 1.0);
+        let ln_floor = fastmath::ln(1e-4);
+        assert_eq!(
+            next_step_accepted(1.0, fastmath::ln(0.0), ln_floor),
+            FAC_MAX
+        );
+        assert!(next_step_accepted(1.0, 0.0, ln_floor) < 1.0);
     }
 
     /// Linear test problem y' = A y with a spin that relaxes at a rate λ_ω and is driven by

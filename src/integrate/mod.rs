@@ -31,6 +31,7 @@ pub use explicit::{DOPRI5_LIMIT, EULER_LIMIT, RK4_LIMIT};
 mod exponential;
 pub mod phi;
 
+use crate::fastmath;
 use crate::state::StateVec;
 
 pub use dense::Step;
@@ -193,11 +194,19 @@ pub struct Integrator {
     cache: Option<Cached>,
     /// Dopri5: suggested next step (0 = unknown).
     h_next: f64,
-    /// Dopri5: previous accepted error norm (PI control).
-    err_old: f64,
+    /// Dopri5: ln of the previous accepted error norm, floored at 1e-4 (PI control).
+    ln_err_old: f64,
     /// Whether `kind`'s parameters were checked (once: they never change).
     validated: bool,
     stats: Stats,
+}
+
+/// The PI controller's floor on the previous error norm (Hairer's DOPRI5).
+const ERROR_FLOOR: f64 = 1e-4;
+
+/// ln [`ERROR_FLOOR`], by the same function as the errors' logarithms.
+fn ln_error_floor() -> f64 {
+    fastmath::ln(ERROR_FLOOR)
 }
 
 pub(crate) fn all_finite(y: &StateVec) -> bool {
@@ -211,7 +220,7 @@ impl Integrator {
             kind,
             cache: None,
             h_next: 0.0,
-            err_old: 1e-4,
+            ln_err_old: ln_error_floor(),
             validated: false,
             stats: Stats::default(),
         }
@@ -412,7 +421,8 @@ impl Integrator {
             self.stats.rhs_evals += trial.evals;
             let err = trial.err;
             if err <= 1.0 {
-                let mut h_new = dopri5::next_step_accepted(h, err, self.err_old);
+                let ln_err = fastmath::ln(err);
+                let mut h_new = dopri5::next_step_accepted(h, ln_err, self.ln_err_old);
                 if rejections > 0 {
                     h_new = h_new.min(h);
                 }
@@ -420,7 +430,12 @@ impl Integrator {
                     h_new = h_new.max(planned.min(max_step));
                 }
                 self.h_next = h_new.min(max_step);
-                self.err_old = err.max(1e-4);
+                // ln max(err, 1e-4), the same bits as taking it of the floored error.
+                self.ln_err_old = if err >= ERROR_FLOOR {
+                    ln_err
+                } else {
+                    ln_error_floor()
+                };
                 self.stats.accepted += 1;
                 self.cache = Some(Cached {
                     t: t1,

@@ -10,7 +10,7 @@
 //!
 //! [`first_inside`] walks [0, 1] depth-first, left half first: a sub-interval is dropped when
 //! one polynomial has all its coefficients > 0 there (it is positive throughout), answered at
-//! its start when all polynomials are ≤ 0 there, and answered by a bracketed Illinois root
+//! its start when all polynomials are ≤ 0 there, and answered by a bracketed, safeguarded Newton root
 //! when all polynomials but one are ≤ 0 throughout and that one has a single sign change.
 //! Otherwise it is halved. At the deepest level (2⁻⁴⁴ of the step) an interval whose violating
 //! polynomials dip at most κ below zero is a graze and dropped (the callers choose κ so that
@@ -23,7 +23,7 @@
 pub const MAX_DEGREE: usize = 8;
 /// Deepest subdivision (θ resolution 2⁻⁴⁴ ≈ 5.7e-14).
 const MAX_DEPTH: u32 = 44;
-/// Illinois iterations of the final polish.
+/// Iterations of the final polish (safeguarded Newton; bisection alone needs ≤ 53).
 const POLISH_ITERATIONS: usize = 80;
 
 const N1: usize = MAX_DEGREE + 1;
@@ -158,6 +158,19 @@ impl Bernstein {
         }
     }
 
+    /// p(t) and dp/dt at t ∈ [0, 1] from one de Casteljau triangle: its last level is
+    /// p = (1 − t) w₀ + t w₁ and p′ = n (w₁ − w₀) (the value is the same bits as [`Bernstein::eval`]).
+    #[inline]
+    pub fn eval_with_slope(&self, t: f64) -> (f64, f64) {
+        match self.n {
+            1 => casteljau_slope::<1>(&self.b, t),
+            2 => casteljau_slope::<2>(&self.b, t),
+            4 => casteljau_slope::<4>(&self.b, t),
+            8 => casteljau_slope::<8>(&self.b, t),
+            n => casteljau_slope_n(&self.b, n, t),
+        }
+    }
+
     /// The Bernstein form on [lo, hi] ⊆ [0, 1], rescaled to [0, 1] (two de Casteljau splits).
     pub fn restricted(&self, lo: f64, hi: f64) -> Self {
         let n = self.n;
@@ -225,6 +238,25 @@ fn casteljau_n(b: &[f64; N1], n: usize, t: f64) -> f64 {
         }
     }
     w[0]
+}
+
+/// [`casteljau`] with the slope: the triangle of degree `N` stopped one level early.
+#[inline(always)]
+fn casteljau_slope<const N: usize>(b: &[f64; N1], t: f64) -> (f64, f64) {
+    casteljau_slope_n(b, N, t)
+}
+
+/// [`casteljau_n`] with the slope (n ≥ 1).
+#[inline(always)]
+fn casteljau_slope_n(b: &[f64; N1], n: usize, t: f64) -> (f64, f64) {
+    let mut w = *b;
+    let s = 1.0 - t;
+    for k in 1..n {
+        for j in 0..=n - k {
+            w[j] = s * w[j] + t * w[j + 1];
+        }
+    }
+    (s * w[0] + t * w[1], n as f64 * (w[1] - w[0]))
 }
 
 /// What one sub-interval of the search gives.
@@ -319,42 +351,47 @@ pub fn first_inside<const M: usize>(p: &[Bernstein; M], kappa: &[f64; M]) -> Opt
     }
 }
 
-/// The root of `p` in [0, 1] given b₀ > 0 ≥ bₙ and one sign change: Illinois until p(t) ∈
-/// [−κ/8, 0] or the bracket is a few ulp wide; the bracket end with p ≤ 0 is returned.
+/// The root of `p` in [0, 1] given b₀ > 0 ≥ bₙ and one sign change: safeguarded Newton
+/// aimed at the middle of the band, −κ/16, until p(t) ∈ [−κ/8, 0] or the bracket is a few ulp
+/// wide; the bracket end with p ≤ 0 is returned then. The slope comes with the value from the
+/// same de Casteljau triangle ([`Bernstein::eval_with_slope`]). The next point is the bracket's
+/// midpoint whenever the Newton point falls outside the bracket or the last evaluation did not
+/// halve |p − target|: every evaluation halves the residual or the bracket, and near the root
+/// convergence is quadratic. Source: Press et al., *Numerical Recipes*,
+/// §9.4 (`rtsafe`).
 fn polish(p: &Bernstein, kappa: f64) -> f64 {
     let eps = 0.125 * kappa;
-    let (mut a, mut fa) = (0.0f64, p.b[0]);
-    let (mut c, mut fc) = (1.0f64, p.b[p.n]);
-    let mut side = 0i8;
+    let target = -0.5 * eps;
+    let (mut a, fa) = (0.0f64, p.b[0]);
+    let (mut c, fc) = (1.0f64, p.b[p.n]);
+    // First point: the secant of the bracket.
+    let mut t = (a * fc - c * fa) / (fc - fa);
+    let mut last = f64::INFINITY;
     for _ in 0..POLISH_ITERATIONS {
         if c - a <= 4.0 * f64::EPSILON {
             break;
         }
-        let mut t = (a * fc - c * fa) / (fc - fa);
         if !(t > a && t < c) {
             t = 0.5 * (a + c);
         }
-        let f = p.eval(t);
+        let (f, slope) = p.eval_with_slope(t);
         if f <= 0.0 && f >= -eps {
             return t;
         }
         if f > 0.0 {
             a = t;
-            fa = f;
-            if side == 1 {
-                fc *= 0.5;
-            }
-            side = 1;
         } else if f < 0.0 {
             c = t;
-            fc = f;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
         } else {
             break;
         }
+        let miss = (f - target).abs();
+        t = if miss <= 0.5 * last {
+            t - (f - target) / slope
+        } else {
+            0.5 * (a + c)
+        };
+        last = miss;
     }
     c
 }
@@ -507,6 +544,35 @@ mod tests {
         let d1 = Bernstein::from_power(&[0.7, -1.0]);
         let d2 = Bernstein::from_power(&[-0.6, 1.0]);
         assert_eq!(first_inside(&[d1, d2], &[1e-12; 2]), None);
+    }
+
+    #[test]
+    fn the_polish_lands_in_the_band_on_either_curvature_and_on_steep_or_flat_roots() {
+        // One sign change on [0, 1], root r: convex and concave decreasing, a root at the far
+        // end of a steep drop, one right at the start. The answer must have p ∈ [−κ/8, 0]
+        // and lie close to r.
+        let cases: [(&[f64], f64); 4] = [
+            (&from_roots(&[0.37, 1.4, 1.9, -0.6], 1.0), 0.37),
+            (&from_roots(&[0.37, 1.4, 1.9, -0.6], -1.0), 0.37),
+            (&from_roots(&[0.999, 2.0, -3.0, 5.0], 50.0), 0.999),
+            (&from_roots(&[1e-6, 2.0], 1.0), 1e-6),
+        ];
+        for (a, r) in cases {
+            let mut b = Bernstein::from_power(a);
+            if b.b[0] < 0.0 {
+                b = b.negated();
+            }
+            assert_eq!(b.sign_changes(), 1, "{a:?}");
+            for kappa in [1e-6, 1e-12, 0.0] {
+                let t = polish(&b, kappa);
+                let f = b.eval(t);
+                // κ = 0 leaves no band: the answer is then the inner end of a bracket a few
+                // ulp wide, with p ≤ 0 only.
+                let deepest = if kappa > 0.0 { -0.125 * kappa } else { -1e-12 };
+                assert!(f <= 0.0 && f >= deepest, "{a:?}, κ {kappa}: p({t}) = {f}");
+                assert!((t - r).abs() < 1e-4, "{a:?}, κ {kappa}: {t} vs {r}");
+            }
+        }
     }
 
     #[test]
