@@ -83,35 +83,39 @@ pub(super) fn segment_entry(
         w[k] = n.dot(&x.c[k]);
         u[k] = t.dot(&x.c[k]);
     }
+    // The hulls of w − ρ, −w − ρ, −u and u − L are w's and u's shifted (rounding is monotone,
+    // so their extremes are exactly the shifted extremes): the tests below take them from the
+    // two ranges, and only the forms the search needs are built.
     let wb = Bernstein::from_power(&w[..=deg]);
-    let above = wb.plus(-rho);
-    let below = wb.negated().plus(-rho);
-    if above.range().0 > 0.0 || below.range().0 > 0.0 {
+    let (w_min, w_max) = wb.range();
+    if w_min - rho > 0.0 || -w_max - rho > 0.0 {
         return None;
     }
+    let above = || wb.plus(-rho);
+    let below = || wb.negated().plus(-rho);
     let ub = Bernstein::from_power(&u[..=deg]);
-    let before = ub.negated();
-    let after = ub.plus(-len);
+    let (u_min, u_max) = ub.range();
+    let (before_max, after_max) = (-u_min, u_max - len);
     let k = 0.25 * tol;
     // Within the end planes for the whole step: from the start side, the first crossing of
     // that side's line is the first point of the rectangle (the other line lies beyond it).
-    let within = before.range().1 <= 0.0 && after.range().1 <= 0.0;
+    let within = before_max <= 0.0 && after_max <= 0.0;
     let mut best = if within && w[0] > rho {
-        first_inside(&[above], &[k])
+        first_inside(&[above()], &[k])
     } else if within && w[0] < -rho {
-        first_inside(&[below], &[k])
+        first_inside(&[below()], &[k])
     } else {
-        first_inside(&[above, below, before, after], &[k; 4])
+        first_inside(&[above(), below(), ub.negated(), ub.plus(-len)], &[k; 4])
     };
     let earlier = |best: Option<f64>, e: Option<f64>| match (best, e) {
         (Some(s), Some(t)) => Some(s.min(t)),
         (s, t) => s.or(t),
     };
-    let clear_of = |p: &Bernstein| p.range().1 <= 0.0 && len >= rho;
-    if !clear_of(&before) {
+    let clear_of = |max: f64| max <= 0.0 && len >= rho;
+    if !clear_of(before_max) {
         best = earlier(best, disc_entry(x, deg, a, 0.0, rho, tol));
     }
-    if !clear_of(&after) {
+    if !clear_of(after_max) {
         best = earlier(best, disc_entry(x, deg, b, 0.0, rho, tol));
     }
     best
