@@ -46,6 +46,15 @@ pub struct Step {
     dense: Dense,
 }
 
+/// The empty step at t = 0 in the zero state (an output buffer for
+/// [`super::Integrator::advance_into`], overwritten before it is read).
+impl Default for Step {
+    fn default() -> Self {
+        let zero = StateVec::zeros();
+        Self::hermite(0.0, 0.0, zero, zero, zero, zero, 0.0)
+    }
+}
+
 impl Step {
     pub(super) fn hermite(
         t0: f64,

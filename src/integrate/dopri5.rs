@@ -66,7 +66,6 @@ const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - BETA * 0.75;
 
 pub(super) struct Trial {
-    pub step: Step,
     pub err: f64,
     pub f1: StateVec,
     pub rates1: (f64, f64),
@@ -268,7 +267,8 @@ fn stage<const I: usize, const FACTORED: bool>(
     yi
 }
 
-/// One trial step of size h = t1 − t (not yet accepted).
+/// One trial step of size h = t1 − t (not yet accepted), its dense step written to `out` (the
+/// caller's buffer: a step is a few hundred bytes, and each move of it is a `memcpy`).
 ///
 /// The Lawson spin stages `ω_i = e^{−z c_i} ω0 + h Σ_j a_ij e^{−z (c_i − c_j)} κ_j` (z = λ_ω h)
 /// are evaluated in the factored form `ω_i = e^{−z c_i} (ω0 + h Σ_j a_ij e^{z c_j} κ_j)` — the
@@ -285,11 +285,12 @@ pub(super) fn step<R: Rhs>(
     t1: f64,
     rtol: f64,
     atol: &StateVec,
+    out: &mut Step,
 ) -> Trial {
     if lam_w * h <= FACTORED_Z_MAX {
-        trial::<R, true>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol)
+        trial::<R, true>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol, out)
     } else {
-        trial::<R, false>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol)
+        trial::<R, false>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol, out)
     }
 }
 
@@ -305,6 +306,7 @@ fn trial<R: Rhs, const FACTORED: bool>(
     t1: f64,
     rtol: f64,
     atol: &StateVec,
+    out: &mut Step,
 ) -> Trial {
     let lawson = &mut Lawson::<FACTORED>::new(lam_w, h, y0[4]);
     let mut k = [StateVec::zeros(); 7];
@@ -351,9 +353,8 @@ fn trial<R: Rhs, const FACTORED: bool>(
     let r2 = y1 - y0;
     let r3 = h * f0 - r2;
     let r4 = r2 - h * f1 - r3;
-    let step = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lam_w, err);
+    *out = Step::dopri(t, t1, *y0, y1, r3, r4, r5, f0[4], f1[4], lam_w, err);
     Trial {
-        step,
         err,
         f1,
         rates1,
@@ -427,16 +428,17 @@ mod tests {
         for (lam_w, h) in [(0.0, 0.1), (1.0, 0.1), (50.0, 0.1), (4000.0, 0.1)] {
             let rhs = Linear { lam_w };
             let f0 = rhs.eval(0.0, &y0);
-            let a = trial::<_, true>(&rhs, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol);
-            let b = trial::<_, false>(&rhs, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol);
+            let (mut sa, mut sb) = (Step::default(), Step::default());
+            let a = trial::<_, true>(&rhs, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol, &mut sa);
+            let b = trial::<_, false>(&rhs, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol, &mut sb);
             for i in 0..5 {
-                let scale = a.step.y1[i].abs().max(1e-300);
+                let scale = sa.y1[i].abs().max(1e-300);
                 assert!(
-                    (a.step.y1[i] - b.step.y1[i]).abs() <= 1e-13 * scale,
+                    (sa.y1[i] - sb.y1[i]).abs() <= 1e-13 * scale,
                     "λ_ω h = {}: component {i}: {} against {}",
                     lam_w * h,
-                    a.step.y1[i],
-                    b.step.y1[i]
+                    sa.y1[i],
+                    sb.y1[i]
                 );
             }
             assert!((a.err - b.err).abs() <= 1e-9 * b.err.max(1e-12));

@@ -256,6 +256,22 @@ impl Integrator {
         y: &StateVec,
         t_end: f64,
     ) -> Result<Step, IntegrationError> {
+        let mut step = Step::default();
+        self.advance_into(rhs, t, y, t_end, &mut step)?;
+        Ok(step)
+    }
+
+    /// [`Integrator::advance`] into the caller's buffer `out` (the tracker's: it keeps one
+    /// step for the whole flight, and the step is never moved). On an error `out` holds
+    /// nothing of use.
+    pub fn advance_into<R: Rhs>(
+        &mut self,
+        rhs: &R,
+        t: f64,
+        y: &StateVec,
+        t_end: f64,
+        out: &mut Step,
+    ) -> Result<(), IntegrationError> {
         if !(t.is_finite() && t_end.is_finite() && t_end > t) {
             return Err(IntegrationError::EmptyInterval { t, t_end });
         }
@@ -271,7 +287,7 @@ impl Integrator {
             return Err(IntegrationError::NonFinite { t, h: 0.0 });
         }
         let rates = (rates.0.max(0.0), rates.1.max(0.0));
-        let step = match self.kind {
+        *out = match self.kind {
             IntegratorKind::Euler { step } => {
                 let (h, t1) = fixed_step(t, t_end, step);
                 explicit::check_stiffness(Method::Euler.name(), rates.0, h, explicit::EULER_LIMIT)?;
@@ -296,9 +312,9 @@ impl Integrator {
                 rtol,
                 atol,
                 max_step,
-            } => self.dopri5(rhs, t, y, f0, rates, t_end, rtol, &atol, max_step)?,
+            } => return self.dopri5(rhs, t, y, f0, rates, t_end, rtol, &atol, max_step, out),
         };
-        Ok(step)
+        Ok(())
     }
 
     fn validate(&self) -> Result<(), IntegrationError> {
@@ -394,7 +410,8 @@ impl Integrator {
         rtol: f64,
         atol: &StateVec,
         max_step: f64,
-    ) -> Result<Step, IntegrationError> {
+        out: &mut Step,
+    ) -> Result<(), IntegrationError> {
         let mut h = if self.h_next > 0.0 {
             self.h_next
         } else {
@@ -417,7 +434,7 @@ impl Integrator {
             if h.is_nan() || h <= 0.0 || t1 <= t {
                 return Err(IntegrationError::StepSizeUnderflow { t, h });
             }
-            let trial = dopri5::step(rhs, t, y, &f0, rates.1, h, t1, rtol, atol);
+            let trial = dopri5::step(rhs, t, y, &f0, rates.1, h, t1, rtol, atol, out);
             self.stats.rhs_evals += trial.evals;
             let err = trial.err;
             if err <= 1.0 {
@@ -439,11 +456,11 @@ impl Integrator {
                 self.stats.accepted += 1;
                 self.cache = Some(Cached {
                     t: t1,
-                    y: trial.step.y1,
+                    y: out.y1,
                     f: trial.f1,
                     rates: trial.rates1,
                 });
-                return Ok(trial.step);
+                return Ok(());
             }
             self.stats.rejected += 1;
             rejections += 1;

@@ -306,6 +306,8 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
         }
         let t_end = self.state.t + self.world.limits.max_time;
         let mut steps = 0u64;
+        // One step buffer for the whole flight: the integrator writes into it in place.
+        let mut step = Step::default();
         loop {
             if steps.is_multiple_of(STOP_CHECK_STEPS) && stop.load(Ordering::Relaxed) {
                 return self.finish(Fate::Interrupted, self.state, None);
@@ -314,10 +316,9 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
             if self.state.t >= t_end {
                 return self.finish(Fate::TimedOut, self.state, None);
             }
-            let step = match self.advance(t_end) {
-                Ok(step) => step,
-                Err(reason) => return self.finish(Fate::Failed, self.state, Some(reason)),
-            };
+            if let Err(reason) = self.advance(t_end, &mut step) {
+                return self.finish(Fate::Failed, self.state, Some(reason));
+            }
             let end = match self.first_event(&step) {
                 None => {
                     self.whole_step(&step);
@@ -350,11 +351,11 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
         }
     }
 
-    /// Advance: one accepted integration step towards `t_end`, or why the integrator gave up.
-    fn advance(&mut self, t_end: f64) -> Result<Step, FailReason> {
-        let step = self
-            .integrator
-            .advance(self.rhs, self.state.t, &self.y, t_end)
+    /// Advance: one accepted integration step towards `t_end` into `step`, or why the
+    /// integrator gave up.
+    fn advance(&mut self, t_end: f64, step: &mut Step) -> Result<(), FailReason> {
+        self.integrator
+            .advance_into(self.rhs, self.state.t, &self.y, t_end, step)
             .map_err(|e| FailReason::from(&e))?;
         if !step.y1.iter().all(|c| c.is_finite()) {
             return Err(FailReason::NonFinite);
@@ -373,7 +374,7 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
         } else {
             self.short_steps = 0;
         }
-        Ok(step)
+        Ok(())
     }
 
     /// First event of the step: the exit from the domain if it comes before the first wall
