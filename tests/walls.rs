@@ -938,3 +938,60 @@ fn solid_body_at_follows_the_shapes() {
     assert_eq!(walls.solid_body_at(&p(-3.0, -3.0)), None); // on the polyline
     assert_eq!(walls.solid_body_at(&p(-3.0, -2.9)), None); // beside it
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// `may_touch` is the contact query's conservative pre-test: false must mean no contact.
+    /// Straight paths start and end near a circle and a turned box, down to grazing the
+    /// tolerance band and through it (`gap` from −10⁴τ to 400τ), with the path's own chord box: whenever
+    /// the query finds a contact the pre-test said the box may touch, and a box whose padded
+    /// form clears every body's bounding box by construction is cleared.
+    #[test]
+    fn may_touch_is_false_only_where_no_contact_is_found(
+        ang in 0.0f64..std::f64::consts::TAU, gap in prop_oneof![-1e4f64..4.0, 4.0f64..400.0],
+        r in 1e-5f64..0.02,
+        along in -1.0f64..1.0, turn in 0.0f64..3.0, which in 0usize..2,
+    ) {
+        let (cx, cy, big_r) = (0.3, -0.1, 0.05);
+        let walls = Walls::new(&[
+            body(Shape::Circle { radius: big_r }, cx, cy, 0.0),
+            body(Shape::Rectangle { width: 0.2, height: 0.04 }, -0.4, 0.2, turn),
+        ]).unwrap();
+        let tol = 1e-6 * r;
+        // A chord tangent to a circle of radius R + r + gap·τ around the circle's centre (or
+        // the box's), so its closest approach is that distance.
+        let (centre, reach) = if which == 0 {
+            (p(cx, cy), big_r + r + gap * tol)
+        } else {
+            (p(-0.4, 0.2), 0.1 + r + gap * tol)
+        };
+        let n = Vec2::new(ang.cos(), ang.sin());
+        let t = Vec2::new(-n.y, n.x);
+        let a = centre + n * reach + t * (0.05 * (along - 1.0));
+        let b = centre + n * reach + t * (0.05 * (along + 1.0));
+        let path = LinearPath { start: a, velocity: (b - a) / 0.01, duration: 0.01 };
+        let (lo, hi) = ([a.x.min(b.x), a.y.min(b.y)], [a.x.max(b.x), a.y.max(b.y)]);
+        let may = walls.may_touch(lo, hi, r, tol);
+        if walls.first_contact(&path, r, tol).is_some() {
+            prop_assert!(may, "a contact inside a box said to be clear");
+        }
+        // Far away from both bodies' boxes: clear.
+        prop_assert!(!walls.may_touch([5.0 + gap.abs(), 5.0], [6.0 + gap.abs(), 6.0], r, tol));
+    }
+}
+
+#[test]
+fn may_touch_sees_a_box_within_radius_plus_tolerance_and_not_one_beyond() {
+    // A circle of radius R at the origin; its bounding box reaches x = R. A box whose left edge
+    // is at R + r + τ/2 may touch (a centre there is within the band); one at R + r + 3τ + 64 ulp
+    // of padding cannot, nor a NaN box.
+    let big_r = 0.05;
+    let walls = Walls::new(&[body(Shape::Circle { radius: big_r }, 0.0, 0.0, 0.0)]).unwrap();
+    let (r, tol) = (1e-3, 1e-9);
+    let x_in = big_r + r + 0.5 * tol;
+    assert!(walls.may_touch([x_in, -0.01], [x_in + 0.1, 0.01], r, tol));
+    let x_out = big_r + r + 3.0 * tol;
+    assert!(!walls.may_touch([x_out, -0.01], [x_out + 0.1, 0.01], r, tol));
+    assert!(!walls.may_touch([f64::NAN, -0.01], [1.0, 0.01], r, tol));
+}

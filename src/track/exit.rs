@@ -118,12 +118,13 @@ fn hull_inside(d: &Domain, x: &PathPolynomial, theta_limit: f64) -> bool {
     b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
 }
 
-/// Whether the whole step's path provably stays inside the domain box: the chord from y0 to y1
-/// loosened per coordinate by the dense output's own deviation bound
+/// A box that provably holds the whole step's path, as `(min, max)` per coordinate (m): the
+/// chord from y0 to y1 loosened per coordinate by the dense output's own deviation bound
 /// ([`Step::chord_deviation`], a few operations) — or, for the exponential integrator, by
-/// [`chord_deviation_bound`] (one dense-output evaluation) — lies strictly inside, with room
-/// for the rounding of the dense output (4 ulp of the coordinates).
-fn step_box_inside(world: &World, step: &Step) -> bool {
+/// [`chord_deviation_bound`] (one dense-output evaluation) — with room for the rounding of the
+/// dense output (4 ulp of the coordinates). NaN in the step gives NaN bounds, which every
+/// comparison treats as "not inside" and "not clear".
+pub(super) fn step_box(step: &Step) -> ([f64; 2], [f64; 2]) {
     let (y0, y1) = (&step.y0, &step.y1);
     let dev = match step.chord_deviation() {
         Some(d) => d,
@@ -139,14 +140,23 @@ fn step_box_inside(world: &World, step: &Step) -> bool {
             [b, b]
         }
     };
-    let d = &world.domain;
-    let (lo, hi) = ([d.min.x, d.min.y], [d.max.x, d.max.y]);
-    // NaN anywhere makes every comparison false: not inside, the search decides.
-    (0..2).all(|k| {
+    let (mut lo, mut hi) = ([0.0; 2], [0.0; 2]);
+    for k in 0..2 {
         let (a, b) = (y0[k].min(y1[k]), y0[k].max(y1[k]));
         let room = dev[k] + 4.0 * f64::EPSILON * (a.abs().max(b.abs()) + dev[k]);
-        a - room > lo[k] && b + room < hi[k]
-    })
+        (lo[k], hi[k]) = (a - room, b + room);
+    }
+    (lo, hi)
+}
+
+/// Whether the whole step's path provably stays inside the domain box: its [`step_box`] lies
+/// strictly inside.
+fn step_box_inside(world: &World, step: &Step) -> bool {
+    let (lo, hi) = step_box(step);
+    let d = &world.domain;
+    let (dlo, dhi) = ([d.min.x, d.min.y], [d.max.x, d.max.y]);
+    // NaN anywhere makes every comparison false: not inside, the search decides.
+    (0..2).all(|k| lo[k] > dlo[k] && hi[k] < dhi[k])
 }
 
 fn side_outside(world: &World, p: &Point2) -> Option<Side> {

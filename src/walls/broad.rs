@@ -57,6 +57,23 @@ impl BroadPhase {
         });
     }
 
+    /// Whether any body's AABB meets `aabb` (stops at the first; false for a NaN box).
+    #[inline]
+    pub fn any(&self, aabb: &Aabb) -> bool {
+        let mut met = false;
+        self.bvh.traverse(|node| {
+            if !node.aabb().intersects(aabb) {
+                TraversalAction::Prune
+            } else if node.leaf_data().is_some() {
+                met = true;
+                TraversalAction::EarlyExit
+            } else {
+                TraversalAction::Continue
+            }
+        });
+        met
+    }
+
     /// The bodies whose AABBs meet `aabb`.
     pub fn candidates(&self, aabb: &Aabb) -> Candidates {
         let mut c = Candidates {

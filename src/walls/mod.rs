@@ -158,6 +158,28 @@ impl Walls {
         self.bodies.len()
     }
 
+    /// Whether a disc of radius `radius` (m) whose centre stays in the box `lo`–`hi` (m) may
+    /// come within the contact tolerance `tol` (m) of a body: false means that
+    /// [`first_contact`](Self::first_contact) of any path inside the box, with this radius and
+    /// tolerance, is `None` (a contact needs a distance ≤ radius + tol, with tol raised as the
+    /// query raises it). One walk of the BVH, stopped at the first body met; the box is padded
+    /// by radius + twice the tolerance, so the bodies' bounding boxes need not be tight to the
+    /// last ulp.
+    pub fn may_touch(&self, lo: [f64; 2], hi: [f64; 2], radius: f64, tol: f64) -> bool {
+        let scale = lo
+            .iter()
+            .chain(&hi)
+            .fold(radius, |m, v| m.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
+        let tol = tol.max(64.0 * f64::EPSILON * scale);
+        let pad = radius + 2.0 * tol;
+        let bx = Aabb::new(
+            Point2::new(lo[0] - pad, lo[1] - pad),
+            Point2::new(hi[0] + pad, hi[1] + pad),
+        );
+        self.broad.any(&bx)
+    }
+
     /// Whether there are no bodies.
     pub fn is_empty(&self) -> bool {
         self.bodies.is_empty()
