@@ -12,16 +12,18 @@ use crate::world::{Domain, World};
 /// Number of samples of a step's path checked against the domain box before bisection.
 const EXIT_SAMPLES: usize = 8;
 
-/// First θ ∈ (0, `theta_limit`] at which the path leaves the domain box. A step that provably
-/// stays inside ([`step_box_inside`], then [`hull_inside`]) costs one or two tests; otherwise a polynomial dense output gets
+/// First θ ∈ (0, `theta_limit`] at which the path leaves the domain box; `step_box` is the
+/// step's [`step_box`] (the tracker works it out once per step). A step that provably
+/// stays inside ([`box_inside`], then [`hull_inside`]) costs one or two tests; otherwise a polynomial dense output gets
 /// the first root of each side's distance ([`polynomial_exit`]), and any other path (or a start
 /// exactly on a side) is sampled ([`sampled_exit`]).
 pub(super) fn first_exit(
     world: &World,
     path: &StepPath<'_>,
     theta_limit: f64,
+    step_box: ([f64; 2], [f64; 2]),
 ) -> Option<(f64, Side)> {
-    if step_box_inside(world, path.0) {
+    if box_inside(&world.domain, step_box) {
         return None;
     }
     // The dense output's polynomial, built once for both the hull test and the roots.
@@ -111,7 +113,7 @@ fn sampled_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<
 /// Whether the polynomial path provably stays strictly inside the domain box for
 /// θ ∈ [0, `theta_limit`]: the box of its Bernstein control points on that part only
 /// ([`PathPolynomial::hull_box_until`]). It is asked when the whole step's test
-/// [`step_box_inside`] fails, so that a step cut short by a wall contact near the domain's edge
+/// [`box_inside`] fails, so that a step cut short by a wall contact near the domain's edge
 /// (a channel) needs no root search.
 fn hull_inside(d: &Domain, x: &PathPolynomial, theta_limit: f64) -> bool {
     let b = x.hull_box_until(theta_limit);
@@ -149,11 +151,8 @@ pub(super) fn step_box(step: &Step) -> ([f64; 2], [f64; 2]) {
     (lo, hi)
 }
 
-/// Whether the whole step's path provably stays inside the domain box: its [`step_box`] lies
-/// strictly inside.
-fn step_box_inside(world: &World, step: &Step) -> bool {
-    let (lo, hi) = step_box(step);
-    let d = &world.domain;
+/// Whether the box `(lo, hi)` (a [`step_box`]) lies strictly inside the domain box `d`.
+fn box_inside(d: &Domain, (lo, hi): ([f64; 2], [f64; 2])) -> bool {
     let (dlo, dhi) = ([d.min.x, d.min.y], [d.max.x, d.max.y]);
     // NaN anywhere makes every comparison false: not inside, the search decides.
     (0..2).all(|k| lo[k] > dlo[k] && hi[k] < dhi[k])

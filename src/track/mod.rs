@@ -391,7 +391,7 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
             None
         };
         let theta_limit = contact.map_or(1.0, |c| c.theta);
-        match exit::first_exit(self.world, &path, theta_limit) {
+        match exit::first_exit(self.world, &path, theta_limit, (lo, hi)) {
             Some((theta, side)) => Some(Event::Exit { theta, side }),
             None => contact.map(Event::Contact),
         }
