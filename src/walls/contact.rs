@@ -30,7 +30,7 @@
 //! replace stages 2–3 with a direct search (module `direct`): for every straight face and
 //! circle near the path's Bernstein hull, the first θ at which x(θ) enters the feature
 //! inflated by r₋ is the first common point of a few polynomial inequalities in θ (degree ≤ 8),
-//! found by Bernstein subdivision, sign-change isolation and an Illinois polish
+//! found by Bernstein subdivision, sign-change isolation and a safeguarded Newton polish
 //! ([`super::roots`]); the earliest over features is θ_c, and stage 4 runs on the true curve
 //! from a bracket start stepped back from θ_c to where g_f ≥ 0. A start within r₋ of a feature,
 //! a detection radius r₋ < 4τ (point contact) and non-polynomial paths take stages 2–3.
