@@ -287,6 +287,52 @@ pub(super) fn step<R: Rhs>(
     atol: &StateVec,
     out: &mut Step,
 ) -> Trial {
+    // The same code compiled for AVX2 where the CPU has it: the stage sums over the state's
+    // components then take 4-wide registers. Without FMA (Rust never fuses a multiply and an
+    // add by itself) every operation is the same IEEE operation, so the bits are the same on
+    // every CPU (test `the_avx2_step_is_the_portable_step_bit_for_bit`).
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { step_avx2(rhs, t, y0, f0, lam_w, h, t1, rtol, atol, out) };
+    }
+    step_on(rhs, t, y0, f0, lam_w, h, t1, rtol, atol, out)
+}
+
+/// [`step_on`] compiled with AVX2 enabled (no FMA). Safety: the CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[target_feature(enable = "avx,avx2")]
+unsafe fn step_avx2<R: Rhs>(
+    rhs: &R,
+    t: f64,
+    y0: &StateVec,
+    f0: &StateVec,
+    lam_w: f64,
+    h: f64,
+    t1: f64,
+    rtol: f64,
+    atol: &StateVec,
+    out: &mut Step,
+) -> Trial {
+    step_on(rhs, t, y0, f0, lam_w, h, t1, rtol, atol, out)
+}
+
+/// [`step`] on the instruction set of its caller: the factored or the termwise Lawson trial.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn step_on<R: Rhs>(
+    rhs: &R,
+    t: f64,
+    y0: &StateVec,
+    f0: &StateVec,
+    lam_w: f64,
+    h: f64,
+    t1: f64,
+    rtol: f64,
+    atol: &StateVec,
+    out: &mut Step,
+) -> Trial {
     if lam_w * h <= FACTORED_Z_MAX {
         trial::<R, true>(rhs, t, y0, f0, lam_w, h, t1, rtol, atol, out)
     } else {
@@ -419,6 +465,84 @@ mod tests {
         fn relaxation_rates(&self, _t: f64, _y: &StateVec) -> (f64, f64) {
             (2.0, self.lam_w)
         }
+    }
+
+    /// A right-hand side with what the physics uses: square roots, divisions and `fastmath`'s
+    /// exp and ln (a Schiller–Naumann-like drag and an Oesterlé–Bui Dinh-like lift on the
+    /// slip against a rotating gas), so that the comparison below covers their code too.
+    struct Laws;
+    impl Rhs for Laws {
+        fn eval(&self, _t: f64, y: &StateVec) -> StateVec {
+            let (ux, uy) = (50.0 - 3.0 * y[1], 2.0 * y[0]);
+            let (wx, wy) = (ux - y[2], uy - y[3]);
+            let w = (wx * wx + wy * wy).sqrt();
+            let re = 40.0 * w;
+            let ln_re = fastmath::ln(re);
+            let drag = 900.0 * (1.0 + 0.15 * fastmath::exp(0.687 * ln_re));
+            let rel = y[4] - 1.5;
+            let re_r = 0.3 * rel.abs() + 1e-3;
+            let e = fastmath::exp(-0.05684 * fastmath::exp(0.4 * fastmath::ln(re_r) + 0.3 * ln_re));
+            let lift = 0.02 * (0.45 * w + (0.01 * rel.abs() - 0.45 * w) * e) * rel.signum()
+                / w.max(1e-300);
+            StateVec::new(
+                y[2],
+                y[3],
+                drag * wx - lift * wy,
+                drag * wy + lift * wx,
+                -(6.45 / re_r.sqrt() + 32.1 / re_r) * rel,
+            )
+        }
+        fn relaxation_rates(&self, _t: f64, _y: &StateVec) -> (f64, f64) {
+            (900.0, 60.0)
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_step_is_the_portable_step_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: only the portable step exists here");
+            return;
+        }
+        let atol = StateVec::new(1e-9, 1e-9, 1e-4, 1e-4, 1.0);
+        let mut compared = 0;
+        for (i, lam_w) in [0.0, 60.0, 6e5].into_iter().enumerate() {
+            for k in 0..40 {
+                let s = f64::from(k);
+                let y0 = StateVec::new(
+                    1e-3 * s,
+                    -2e-3 + 1e-4 * s,
+                    49.0 + 0.1 * s,
+                    -3.0 + 0.2 * s,
+                    if i == 0 { 0.0 } else { 1e3 * (s - 20.0) },
+                );
+                let f0 = Laws.eval(0.0, &y0);
+                // λ_ω h: 0 (no spin), up to 2.4 (factored), 600 and more (term by term).
+                let h = 1e-6 * (1.0 + s) * if i == 0 { 1.0 } else { 1e3 };
+                let (mut a, mut b) = (Step::default(), Step::default());
+                let ta = step_on(&Laws, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol, &mut a);
+                // SAFETY: AVX2 checked above.
+                let tb =
+                    unsafe { step_avx2(&Laws, 0.0, &y0, &f0, lam_w, h, h, 1e-6, &atol, &mut b) };
+                let bits = |v: &StateVec| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a.y1), bits(&b.y1), "λ_ω {lam_w}, k {k}: y1");
+                assert_eq!(bits(&ta.f1), bits(&tb.f1), "λ_ω {lam_w}, k {k}: f1");
+                assert_eq!(
+                    ta.err.to_bits(),
+                    tb.err.to_bits(),
+                    "λ_ω {lam_w}, k {k}: err"
+                );
+                for th in [0.1, 0.5, 0.93] {
+                    assert_eq!(
+                        bits(&a.at(th)),
+                        bits(&b.at(th)),
+                        "λ_ω {lam_w}, k {k}: θ {th}"
+                    );
+                }
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 120);
     }
 
     #[test]
