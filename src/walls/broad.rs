@@ -75,6 +75,7 @@ impl BroadPhase {
     }
 
     /// The bodies whose AABBs meet `aabb`.
+    #[inline]
     pub fn candidates(&self, aabb: &Aabb) -> Candidates {
         let mut c = Candidates {
             ids: [0; MAX_CANDIDATES],

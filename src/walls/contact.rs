@@ -404,6 +404,7 @@ impl Walls {
 
     /// Stage 1: the bodies near the whole step; `None` when there are none (or the deviation
     /// bound is not finite).
+    #[inline]
     fn broad_phase(&self, q: &Query) -> Option<Scope<'_>> {
         let dev0 = chord_deviation_bound(1.0, &q.p0, &q.p1, &q.d0, &q.d1, &q.pm);
         if !dev0.is_finite() {
