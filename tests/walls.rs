@@ -1,5 +1,6 @@
 //! Contact and proximity queries against analytic expectations.
 
+use parry2d_f64::bounding_volume::Aabb;
 use proptest::prelude::*;
 use ricochet::state::{Point2, Vec2};
 use ricochet::walls::{
@@ -971,13 +972,13 @@ proptest! {
         let a = centre + n * reach + t * (0.05 * (along - 1.0));
         let b = centre + n * reach + t * (0.05 * (along + 1.0));
         let path = LinearPath { start: a, velocity: (b - a) / 0.01, duration: 0.01 };
-        let (lo, hi) = ([a.x.min(b.x), a.y.min(b.y)], [a.x.max(b.x), a.y.max(b.y)]);
-        let may = walls.may_touch(lo, hi, r, tol);
+        let may = walls.may_touch(&Aabb::new(a.inf(&b), a.sup(&b)), r, tol);
         if walls.first_contact(&path, r, tol).is_some() {
             prop_assert!(may, "a contact inside a box said to be clear");
         }
         // Far away from both bodies' boxes: clear.
-        prop_assert!(!walls.may_touch([5.0 + gap.abs(), 5.0], [6.0 + gap.abs(), 6.0], r, tol));
+        let far = Aabb::new(p(5.0 + gap.abs(), 5.0), p(6.0 + gap.abs(), 6.0));
+        prop_assert!(!walls.may_touch(&far, r, tol));
     }
 }
 
@@ -990,8 +991,9 @@ fn may_touch_sees_a_box_within_radius_plus_tolerance_and_not_one_beyond() {
     let walls = Walls::new(&[body(Shape::Circle { radius: big_r }, 0.0, 0.0, 0.0)]).unwrap();
     let (r, tol) = (1e-3, 1e-9);
     let x_in = big_r + r + 0.5 * tol;
-    assert!(walls.may_touch([x_in, -0.01], [x_in + 0.1, 0.01], r, tol));
+    let bx = |x0: f64, x1: f64| Aabb::new(p(x0, -0.01), p(x1, 0.01));
+    assert!(walls.may_touch(&bx(x_in, x_in + 0.1), r, tol));
     let x_out = big_r + r + 3.0 * tol;
-    assert!(!walls.may_touch([x_out, -0.01], [x_out + 0.1, 0.01], r, tol));
-    assert!(!walls.may_touch([f64::NAN, -0.01], [1.0, 0.01], r, tol));
+    assert!(!walls.may_touch(&bx(x_out, x_out + 0.1), r, tol));
+    assert!(!walls.may_touch(&bx(f64::NAN, 1.0), r, tol));
 }

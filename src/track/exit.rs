@@ -8,27 +8,31 @@ use crate::walls::path::chord_deviation_bound;
 use crate::walls::roots::{Bernstein, first_inside};
 use crate::walls::{PathPolynomial, PathSegment};
 use crate::world::{Domain, World};
+use parry2d_f64::bounding_volume::Aabb;
 
 /// Number of samples of a step's path checked against the domain box before bisection.
 const EXIT_SAMPLES: usize = 8;
 
 /// First θ ∈ (0, `theta_limit`] at which the path leaves the domain box; `step_box` is the
-/// step's [`step_box`] (the tracker works it out once per step). A step that provably
-/// stays inside ([`box_inside`], then [`hull_inside`]) costs one or two tests; otherwise a polynomial dense output gets
+/// step's [`step_box`] (the tracker works it out once per step). A step that provably stays
+/// inside (its box, then its Bernstein hull up to `theta_limit`, [`strictly_inside`]) costs one
+/// or two tests; otherwise a polynomial dense output gets
 /// the first root of each side's distance ([`polynomial_exit`]), and any other path (or a start
 /// exactly on a side) is sampled ([`sampled_exit`]).
 pub(super) fn first_exit(
     world: &World,
     path: &StepPath<'_>,
     theta_limit: f64,
-    step_box: ([f64; 2], [f64; 2]),
+    step_box: &Aabb,
 ) -> Option<(f64, Side)> {
-    if box_inside(&world.domain, step_box) {
+    if strictly_inside(&world.domain, step_box) {
         return None;
     }
-    // The dense output's polynomial, built once for both the hull test and the roots.
+    // The dense output's polynomial, built once for both the hull test and the roots. The box
+    // of its Bernstein control points on [0, θ_limit] holds that part of the path: a step cut
+    // short by a wall contact near the domain's edge (a channel) then needs no root search.
     if let Some(x) = path.polynomial().filter(PathPolynomial::is_finite) {
-        if hull_inside(&world.domain, &x, theta_limit) {
+        if strictly_inside(&world.domain, &x.hull_box_until(theta_limit)) {
             return None;
         }
         if let Some(exit) = polynomial_exit(&world.domain, &x, theta_limit) {
@@ -110,23 +114,13 @@ fn sampled_exit(world: &World, path: &StepPath<'_>, theta_limit: f64) -> Option<
     None
 }
 
-/// Whether the polynomial path provably stays strictly inside the domain box for
-/// θ ∈ [0, `theta_limit`]: the box of its Bernstein control points on that part only
-/// ([`PathPolynomial::hull_box_until`]). It is asked when the whole step's test
-/// [`box_inside`] fails, so that a step cut short by a wall contact near the domain's edge
-/// (a channel) needs no root search.
-fn hull_inside(d: &Domain, x: &PathPolynomial, theta_limit: f64) -> bool {
-    let b = x.hull_box_until(theta_limit);
-    b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
-}
-
-/// A box that provably holds the whole step's path, as `(min, max)` per coordinate (m): the
-/// chord from y0 to y1 loosened per coordinate by the dense output's own deviation bound
+/// A box that provably holds the whole step's path (m): the chord from y0 to y1 loosened per
+/// coordinate by the dense output's own deviation bound
 /// ([`Step::chord_deviation`], a few operations) — or, for the exponential integrator, by
 /// [`chord_deviation_bound`] (one dense-output evaluation) — with room for the rounding of the
 /// dense output (4 ulp of the coordinates). NaN in the step gives NaN bounds, which every
 /// comparison treats as "not inside" and "not clear".
-pub(super) fn step_box(step: &Step) -> ([f64; 2], [f64; 2]) {
+pub(super) fn step_box(step: &Step) -> Aabb {
     let (y0, y1) = (&step.y0, &step.y1);
     let dev = match step.chord_deviation() {
         Some(d) => d,
@@ -142,20 +136,19 @@ pub(super) fn step_box(step: &Step) -> ([f64; 2], [f64; 2]) {
             [b, b]
         }
     };
-    let (mut lo, mut hi) = ([0.0; 2], [0.0; 2]);
+    let (mut lo, mut hi) = (Point2::origin(), Point2::origin());
     for k in 0..2 {
         let (a, b) = (y0[k].min(y1[k]), y0[k].max(y1[k]));
         let room = dev[k] + 4.0 * f64::EPSILON * (a.abs().max(b.abs()) + dev[k]);
         (lo[k], hi[k]) = (a - room, b + room);
     }
-    (lo, hi)
+    Aabb::new(lo, hi)
 }
 
-/// Whether the box `(lo, hi)` (a [`step_box`]) lies strictly inside the domain box `d`.
-fn box_inside(d: &Domain, (lo, hi): ([f64; 2], [f64; 2])) -> bool {
-    let (dlo, dhi) = ([d.min.x, d.min.y], [d.max.x, d.max.y]);
-    // NaN anywhere makes every comparison false: not inside, the search decides.
-    (0..2).all(|k| lo[k] > dlo[k] && hi[k] < dhi[k])
+/// Whether the box `b` lies strictly inside the domain box `d` (NaN anywhere makes every
+/// comparison false: not inside, the search decides).
+fn strictly_inside(d: &Domain, b: &Aabb) -> bool {
+    b.mins.x > d.min.x && b.maxs.x < d.max.x && b.mins.y > d.min.y && b.maxs.y < d.max.y
 }
 
 fn side_outside(world: &World, p: &Point2) -> Option<Side> {

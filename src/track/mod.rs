@@ -384,14 +384,14 @@ impl<'a, R: Rhs, O: Observer> Flight<'a, R, O> {
         let walls = &self.world.walls;
         // A step whose path box keeps the disc clear of every body's box has no contact: one
         // walk of the BVH instead of the contact query's evaluations and bounds.
-        let (lo, hi) = exit::step_box(step);
-        let contact = if walls.may_touch(lo, hi, self.contact_radius, self.tol) {
+        let step_box = exit::step_box(step);
+        let contact = if walls.may_touch(&step_box, self.contact_radius, self.tol) {
             walls.first_contact(&path, self.contact_radius, self.tol)
         } else {
             None
         };
         let theta_limit = contact.map_or(1.0, |c| c.theta);
-        match exit::first_exit(self.world, &path, theta_limit, (lo, hi)) {
+        match exit::first_exit(self.world, &path, theta_limit, &step_box) {
             Some((theta, side)) => Some(Event::Exit { theta, side }),
             None => contact.map(Event::Contact),
         }

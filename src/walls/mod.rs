@@ -24,7 +24,7 @@ pub mod roots;
 pub mod sweep;
 
 use crate::state::{Point2, Vec2};
-use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 
 pub use bodies::WallsError;
 pub use path::{ConstantAccelerationPath, LinearPath, PathPolynomial, PathSegment};
@@ -158,26 +158,25 @@ impl Walls {
         self.bodies.len()
     }
 
-    /// Whether a disc of radius `radius` (m) whose centre stays in the box `lo`–`hi` (m) may
-    /// come within the contact tolerance `tol` (m) of a body: false means that
+    /// Whether a disc of radius `radius` (m) whose centre stays in the box `bx` (m) may come
+    /// within the contact tolerance `tol` (m) of a body: false means that
     /// [`first_contact`](Self::first_contact) of any path inside the box, with this radius and
     /// tolerance, is `None` (a contact needs a distance ≤ radius + tol, with tol raised as the
-    /// query raises it). One walk of the BVH, stopped at the first body met; the box is padded
-    /// by radius + twice the tolerance, so the bodies' bounding boxes need not be tight to the
-    /// last ulp.
-    pub fn may_touch(&self, lo: [f64; 2], hi: [f64; 2], radius: f64, tol: f64) -> bool {
-        let scale = lo
+    /// query raises it; a negative or NaN radius touches nothing, as there). One walk of the
+    /// BVH, stopped at the first body met; the box is loosened by radius + twice the
+    /// tolerance, so the bodies' bounding boxes need not be tight to the last ulp.
+    pub fn may_touch(&self, bx: &Aabb, radius: f64, tol: f64) -> bool {
+        let scale = [bx.mins, bx.maxs]
             .iter()
-            .chain(&hi)
+            .flat_map(|p| [p.x, p.y])
             .fold(radius, |m, v| m.max(v.abs()))
             .max(f64::MIN_POSITIVE);
         let tol = tol.max(64.0 * f64::EPSILON * scale);
         let pad = radius + 2.0 * tol;
-        let bx = Aabb::new(
-            Point2::new(lo[0] - pad, lo[1] - pad),
-            Point2::new(hi[0] + pad, hi[1] + pad),
-        );
-        self.broad.any(&bx)
+        if pad.is_nan() || pad < 0.0 {
+            return false;
+        }
+        self.broad.any(&bx.loosened(pad))
     }
 
     /// Whether there are no bodies.

@@ -144,30 +144,25 @@ impl Bernstein {
         k
     }
 
-    /// p at t ∈ [0, 1] (de Casteljau). The degrees the contact search builds (1, 2, 4 for a
-    /// face, 2, 4, 8 for a disc) run with the degree a constant, so the triangle is unrolled; the
-    /// arithmetic and its order are the same for every degree.
+    /// p at t ∈ [0, 1] (de Casteljau): the value of [`Bernstein::eval_with_slope`].
     #[inline]
     pub fn eval(&self, t: f64) -> f64 {
+        self.eval_with_slope(t).0
+    }
+
+    /// p(t) and dp/dt at t ∈ [0, 1] from one de Casteljau triangle: its last level is
+    /// p = (1 − t) w₀ + t w₁ and p′ = n (w₁ − w₀). The degrees the contact search builds (1, 2,
+    /// 4 for a face, 2, 4, 8 for a disc) run with the degree a constant, so the triangle is
+    /// unrolled; the arithmetic and its order are the same for every degree.
+    #[inline]
+    pub fn eval_with_slope(&self, t: f64) -> (f64, f64) {
         match self.n {
+            0 => (self.b[0], 0.0),
             1 => casteljau::<1>(&self.b, t),
             2 => casteljau::<2>(&self.b, t),
             4 => casteljau::<4>(&self.b, t),
             8 => casteljau::<8>(&self.b, t),
             n => casteljau_n(&self.b, n, t),
-        }
-    }
-
-    /// p(t) and dp/dt at t ∈ [0, 1] from one de Casteljau triangle: its last level is
-    /// p = (1 − t) w₀ + t w₁ and p′ = n (w₁ − w₀) (the value is the same bits as [`Bernstein::eval`]).
-    #[inline]
-    pub fn eval_with_slope(&self, t: f64) -> (f64, f64) {
-        match self.n {
-            1 => casteljau_slope::<1>(&self.b, t),
-            2 => casteljau_slope::<2>(&self.b, t),
-            4 => casteljau_slope::<4>(&self.b, t),
-            8 => casteljau_slope::<8>(&self.b, t),
-            n => casteljau_slope_n(&self.b, n, t),
         }
     }
 
@@ -221,34 +216,16 @@ impl Bernstein {
     }
 }
 
-/// de Casteljau's triangle of degree `N` at t: `w_j ← (1 − t) w_j + t w_{j+1}`, level by level.
+/// de Casteljau's triangle of degree `N` at t: `w_j ← (1 − t) w_j + t w_{j+1}`, level by level;
+/// the value and the slope from its last level (see [`Bernstein::eval_with_slope`]).
 #[inline(always)]
-fn casteljau<const N: usize>(b: &[f64; N1], t: f64) -> f64 {
+fn casteljau<const N: usize>(b: &[f64; N1], t: f64) -> (f64, f64) {
     casteljau_n(b, N, t)
 }
 
-/// de Casteljau's triangle of degree `n` (≤ [`MAX_DEGREE`]) at t.
+/// de Casteljau's triangle of degree `n` (1 ≤ n ≤ [`MAX_DEGREE`]) at t: value and slope.
 #[inline(always)]
-fn casteljau_n(b: &[f64; N1], n: usize, t: f64) -> f64 {
-    let mut w = *b;
-    let s = 1.0 - t;
-    for k in 1..=n {
-        for j in 0..=n - k {
-            w[j] = s * w[j] + t * w[j + 1];
-        }
-    }
-    w[0]
-}
-
-/// [`casteljau`] with the slope: the triangle of degree `N` stopped one level early.
-#[inline(always)]
-fn casteljau_slope<const N: usize>(b: &[f64; N1], t: f64) -> (f64, f64) {
-    casteljau_slope_n(b, N, t)
-}
-
-/// [`casteljau_n`] with the slope (n ≥ 1).
-#[inline(always)]
-fn casteljau_slope_n(b: &[f64; N1], n: usize, t: f64) -> (f64, f64) {
+fn casteljau_n(b: &[f64; N1], n: usize, t: f64) -> (f64, f64) {
     let mut w = *b;
     let s = 1.0 - t;
     for k in 1..n {
