@@ -176,11 +176,12 @@ fn a_tiny_concentration_region_costs_what_the_cells_crossed_cost() {
             ..CollectSpec::NOTHING
         },
     );
-    // The path crosses 5 cells; each segment away from the region costs its 4 evaluations,
-    // the ones near it ~2 per level of a binary search over the sub-chords (≤ 17 levels).
+    // The path crosses 5 cells. Each segment costs the path at its start and at the end of
+    // each part on which x and y are monotone (one part for most steps, up to seven), and each
+    // face crossed a few Newton steps; none of it depends on the grid's extent.
     let segments = outcome.work.accepted + u64::from(outcome.impacts) + 1;
     assert!(
-        evaluations <= 4 * segments + 500,
+        evaluations <= 3 * segments + 100,
         "{evaluations} evaluations for {segments} segments"
     );
     // And the residence is right: half the region's width at the injection speed.
@@ -196,7 +197,8 @@ fn a_tiny_concentration_region_costs_what_the_cells_crossed_cost() {
 fn skipping_the_path_outside_the_grid_changes_no_residence() {
     let (world, init) = s2_centre();
     // S2's grid (square cells of R/20 = 2.5 mm over the domain) and its middle half, cell for
-    // cell: the same sub-chords, so the same residence in the shared cells.
+    // cell: the same path, so the same residence in the shared cells (to the rounding of the
+    // crossings, which are found in each grid's own cell units).
     let whole = grid([-0.30, -0.20], [0.30, 0.20], 240, 160);
     let part = grid([-0.15, -0.10], [0.15, 0.10], 120, 80);
     let of = |g: GridSpec| {

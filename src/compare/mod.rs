@@ -719,7 +719,7 @@ max_time = 1.0
                 let (_, y) = f.centre(ix, iy);
                 let v = f.incident[iy * 40 + ix];
                 if y.abs() < 0.05 {
-                    // The collector's residence is exact for the polyline path: every cell.
+                    // The collector's residence is exact for the path: every cell.
                     assert!((v - 1.0).abs() < 1e-9, "cell ({ix}, {iy}): n/n∞ = {v}");
                     inside += v;
                     cells += 1;

@@ -300,6 +300,32 @@ impl Step {
     }
 }
 
+impl Step {
+    /// The position as power-basis coefficients in θ for every integrator:
+    /// [`Step::position_polynomial`] where the dense output is a polynomial, and for the
+    /// exponential integrator the cubic Hermite of its end positions and velocities (the same
+    /// order as its own dense output, which is not a polynomial). What the concentration walk
+    /// follows.
+    pub fn path_polynomial(&self) -> [[f64; 2]; 5] {
+        self.position_polynomial().unwrap_or_else(|| {
+            let h = self.h();
+            std::array::from_fn(|k| {
+                std::array::from_fn(|i| {
+                    let (v0, v1) = (h * self.y0[2 + i], h * self.y1[2 + i]);
+                    let d = self.y1[i] - self.y0[i];
+                    match k {
+                        0 => self.y0[i],
+                        1 => v0,
+                        2 => 3.0 * d - (2.0 * v0 + v1),
+                        3 => -2.0 * d + (v0 + v1),
+                        _ => 0.0,
+                    }
+                })
+            })
+        })
+    }
+}
+
 /// Cubic Hermite basis (h00, h10, h01, h11) at θ.
 #[inline]
 fn hermite_basis(th: f64) -> (f64, f64, f64, f64) {
@@ -372,6 +398,26 @@ mod tests {
         }
         let e = Step::exponential(0.0, 1e-3, y0, y1, v(0.1), v(0.2), 5.0, 3.0);
         assert_eq!(e.position_polynomial(), None);
+        // Its path polynomial is the cubic Hermite of the ends: the end positions, and the end
+        // velocities as slopes (dx/dθ = h v).
+        let c = e.path_polynomial();
+        for k in 0..2 {
+            let slope = |t: f64| {
+                c.iter()
+                    .enumerate()
+                    .skip(1)
+                    .map(|(j, cj)| j as f64 * cj[k] * t.powi(j as i32 - 1))
+                    .sum::<f64>()
+            };
+            assert!((horner(&c, k, 0.0) - y0[k]).abs() < 1e-15);
+            assert!((horner(&c, k, 1.0) - y1[k]).abs() < 1e-15);
+            assert!((slope(0.0) - 1e-3 * y0[2 + k]).abs() < 1e-15);
+            assert!((slope(1.0) - 1e-3 * y1[2 + k]).abs() < 1e-15);
+        }
+        assert_eq!(
+            steps[0].path_polynomial(),
+            steps[0].position_polynomial().unwrap()
+        );
     }
 
     /// The chord-deviation bound holds at every θ (dense sampling), and with a single

@@ -3,12 +3,12 @@
 //! its [`ParticleResult`] is merged in particle order on the main thread, so the output does not
 //! depend on the number of threads.
 
+use super::residence::{self, CellPath};
 use super::spec::Sampling;
 use crate::inject::ParticleInit;
 use crate::show::Num;
 use crate::state::{ParticleState, Point2};
 use crate::track::{Fate, Finish, ImpactEvent, Observer, Outcome, Segment};
-use crate::walls::path::chord_deviation_bound;
 
 /// One point of a recorded trajectory.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,10 +161,6 @@ const RESIDENCE_COMPACT_AT: usize = 1 << 16;
 /// Residence entries reserved for each particle when a grid is recorded.
 const RESIDENCE_START: usize = 256;
 
-/// Sub-chord ranges at most this long are walked one by one, longer ones are first tested
-/// against the grid box as a whole.
-const LINEAR_RANGE: usize = 8;
-
 /// The observer that fills a [`ParticleResult`].
 pub struct Collector {
     spec: CollectSpec,
@@ -188,7 +184,7 @@ pub struct Collector {
     /// Sampling interval multiplier (doubles at each thinning).
     stride: u32,
     thinned: bool,
-    /// Dense-output evaluations spent on the residence of the current particle.
+    /// Path evaluations spent on the residence of the current particle.
     residence_evaluations: u64,
 }
 
@@ -215,7 +211,7 @@ impl Collector {
         }
     }
 
-    /// Dense-output evaluations spent on the concentration residence of the particle so far
+    /// Path-polynomial evaluations spent on the concentration residence of the particle so far
     /// (the cost of the bookkeeping: it follows the cells crossed, not the grid's extent).
     pub fn residence_evaluations(&self) -> u64 {
         self.residence_evaluations
@@ -260,15 +256,15 @@ impl Collector {
         self.thinned = true;
     }
 
-    /// Add `w` of time (and velocity-weighted time) in `cell` for `population`, merged with the
-    /// previous entry when it is the same cell; past [`Collector::compact_at`] entries the list
-    /// is merged by cell, so it stays within about twice the cells visited.
-    fn push_residence(&mut self, cell: u32, population: u8, w: f64, vx: f64, vy: f64) {
+    /// Add `w` of time and `vdt` of velocity-weighted time (m) in `cell` for `population`,
+    /// merged with the previous entry when it is the same cell; past [`Collector::compact_at`]
+    /// entries the list is merged by cell, so it stays within about twice the cells visited.
+    fn push_residence(&mut self, cell: u32, population: u8, w: f64, vdt: [f64; 2]) {
         match self.residence.last_mut() {
             Some(r) if r.cell == cell && r.population == population => {
                 r.dt += w;
-                r.vx_dt += vx * w;
-                r.vy_dt += vy * w;
+                r.vx_dt += vdt[0];
+                r.vy_dt += vdt[1];
             }
             _ => {
                 if self.residence.len() >= self.compact_at {
@@ -279,8 +275,8 @@ impl Collector {
                     cell,
                     population,
                     dt: w,
-                    vx_dt: vx * w,
-                    vy_dt: vy * w,
+                    vx_dt: vdt[0],
+                    vy_dt: vdt[1],
                 })
             }
         }
@@ -308,254 +304,27 @@ impl Collector {
         }
     }
 
-    /// Residence of the segment's path in the grid cells. The path is followed through its
-    /// dense output in sub-chords of at most half a cell, and each sub-chord is split exactly at
-    /// the cell faces it crosses (a 2-D DDA walk), its time shared in proportion to length: the
-    /// residence of the polyline is exact, so evenly spaced particles leave no sampling stripes.
-    /// Runs of sub-chords whose path provably stays outside the grid are skipped as a whole
-    /// ([`Collector::deposit_range`]), so the cost follows the cells crossed, not the grid's
-    /// fineness away from it.
+    /// Residence of the segment's path in the grid cells, exact for the step's dense output
+    /// ([`residence::walk`]): each piece of the path inside one cell leaves its time h·Δθ and
+    /// its displacement, which is ∫ v dt over the piece. The cost follows the cells crossed.
     fn accumulate(&mut self, seg: &Segment<'_>) {
         let Some(grid) = self.spec.grid else { return };
         let step = seg.step;
-        let duration = seg.theta_end * step.h();
-        if duration <= 0.0 {
+        let h = step.h();
+        // A NaN duration is refused too.
+        if seg.theta_end * h <= 0.0 || (seg.theta_end * h).is_nan() {
             return;
         }
         let (dx, dy) = grid.spacing();
-        let h_cell = 0.5 * dx.min(dy);
-        let y0 = step.kinematics_at(0.0);
-        let y1 = step.kinematics_at(seg.theta_end);
-        let speed = (y0[2].hypot(y0[3])).max(y1[2].hypot(y1[3]));
-        let n = ((speed * duration / h_cell).ceil() as usize).clamp(1, 100_000);
-        let walk = ChordWalk {
-            grid,
-            cells: Cells::of(&grid),
-            step,
-            theta_end: seg.theta_end,
-            n,
-            dt: duration / n as f64,
-            population: u8::from(seg.impacts_before > 0),
-            evaluations: std::cell::Cell::new(3),
-        };
-        let yn = step.kinematics_at(walk.theta(n));
-        self.deposit_range(&walk, 0, n, &y0, &yn);
-        self.residence_evaluations += walk.evaluations.get();
-    }
-
-    /// Deposit sub-chords `k0..k1` of `walk` (`a`, `b`: the path at their ends), in order:
-    /// one by one when few or when the path's box lies inside the grid; not at all when it lies
-    /// outside (they would deposit nothing); else split in two.
-    fn deposit_range(
-        &mut self,
-        walk: &ChordWalk<'_>,
-        k0: usize,
-        k1: usize,
-        a: &[f64; 4],
-        b: &[f64; 4],
-    ) {
-        let linear = k1 - k0 <= LINEAR_RANGE
-            || match walk.path_box(k0, k1, a, b) {
-                Some(bx) if bx.outside(&walk.grid) => return,
-                Some(bx) => bx.inside(&walk.grid),
-                None => true, // non-finite: the chords themselves drop it
-            };
-        if linear {
-            self.deposit_run(walk, k0, k1, a, b);
-            return;
-        }
-        let km = k0 + (k1 - k0) / 2;
-        let m = walk.point(km);
-        self.deposit_range(walk, k0, km, a, &m);
-        self.deposit_range(walk, km, k1, &m, b);
-    }
-
-    /// Deposit sub-chords `k0..k1` of `walk` one by one (`a`, `b`: the path at their ends).
-    /// The points and their cell coordinates are worked out a block at a time before the
-    /// cells are walked: the same arithmetic as chord by chord, but the divisions of a block
-    /// no longer wait on one another nor on the walk's branches.
-    fn deposit_run(
-        &mut self,
-        walk: &ChordWalk<'_>,
-        k0: usize,
-        k1: usize,
-        a: &[f64; 4],
-        b: &[f64; 4],
-    ) {
-        const BLOCK: usize = 8;
-        let cells = &walk.cells;
-        let mut pts = [[0.0f64; 4]; BLOCK + 1];
-        let mut start = [(0.0f64, 0.0f64); BLOCK];
-        let mut delta = [(0.0f64, 0.0f64); BLOCK];
-        pts[0] = *a;
-        let mut k = k0;
-        while k < k1 {
-            let m = (k1 - k).min(BLOCK);
-            for (j, p) in pts.iter_mut().enumerate().take(m + 1).skip(1) {
-                *p = if k + j == k1 { *b } else { walk.point(k + j) };
-            }
-            for j in 0..m {
-                start[j] = cells.scaled(&pts[j]);
-                delta[j] = cells.scaled_delta(&pts[j], &pts[j + 1]);
-            }
-            for j in 0..m {
-                let (p, q) = (&pts[j], &pts[j + 1]);
-                self.walk_chord(cells, p, q, start[j], delta[j], walk.dt, walk.population);
-            }
-            pts[0] = pts[m];
-            k += m;
-        }
-    }
-
-    /// Share `dt` of the chord from `a` to `b` (each `[x, y, v_x, v_y]`) among the cells it
-    /// crosses, in proportion to the length inside each (velocity interpolated linearly).
-    #[cfg(test)]
-    fn deposit_chord(&mut self, grid: &Cells, a: &[f64; 4], b: &[f64; 4], dt: f64, population: u8) {
-        let start = grid.scaled(a);
-        let delta = grid.scaled_delta(a, b);
-        self.walk_chord(grid, a, b, start, delta, dt, population);
-    }
-
-    /// [`Collector::deposit_chord`] with the chord's start and extent already in cell units
-    /// (`start` = [`Cells::scaled`] of `a`, `delta` = [`Cells::scaled_delta`] from `a` to `b`).
-    #[allow(clippy::too_many_arguments)]
-    fn walk_chord(
-        &mut self,
-        grid: &Cells,
-        a: &[f64; 4],
-        b: &[f64; 4],
-        (ax, ay): (f64, f64),
-        (ddx, ddy): (f64, f64),
-        dt: f64,
-        population: u8,
-    ) {
-        if !(ax.is_finite() && ay.is_finite() && ddx.is_finite() && ddy.is_finite()) {
-            return;
-        }
-        let (mut ix, mut iy) = (floor_i64(ax), floor_i64(ay));
-        // Parameter of the next vertical / horizontal cell face; the parameter per cell is
-        // only needed once the chord crosses a face (most sub-chords cross none).
-        let face = |start: f64, d: f64, i: i64| -> f64 {
-            if d > 0.0 {
-                ((i + 1) as f64 - start) / d
-            } else if d < 0.0 {
-                (i as f64 - start) / d
-            } else {
-                f64::INFINITY
-            }
-        };
-        let per_cell = |d: f64| -> f64 {
-            if d > 0.0 {
-                1.0 / d
-            } else if d < 0.0 {
-                -1.0 / d
-            } else {
-                f64::INFINITY
-            }
-        };
-        let mut next_x = face(ax, ddx, ix);
-        let mut next_y = face(ay, ddy, iy);
-        let (nx, ny) = (grid.nx as i64, grid.ny as i64);
-        // As unsigned, a negative index is past the end: one comparison per axis.
-        let inside = |ix: i64, iy: i64| (ix as u64) < nx as u64 && (iy as u64) < ny as u64;
-        // The face parameters are never NaN (finite over finite non-zero, or +∞), so the
-        // smaller of two is one comparison (the sign of a zero does not matter below).
-        let min = |p: f64, q: f64| if q < p { q } else { p };
-        let s1 = min(min(next_x, next_y), 1.0);
-        if s1 > 0.0 && inside(ix, iy) {
-            self.deposit_piece(grid, a, b, dt, population, (0.0, s1), (ix, iy));
-        }
-        if s1 >= 1.0 {
-            return;
-        }
-        let (step_x, step_y) = (per_cell(ddx), per_cell(ddy));
-        let mut s0 = s1;
-        // A chord of at most half a cell crosses at most three cells; the bound guards
-        // against pathological input.
-        for _ in 1..16 {
-            if next_x <= next_y {
-                ix += if ddx > 0.0 { 1 } else { -1 };
-                next_x += step_x;
-            } else {
-                iy += if ddy > 0.0 { 1 } else { -1 };
-                next_y += step_y;
-            }
-            let s1 = min(min(next_x, next_y), 1.0);
-            if s1 > s0 && inside(ix, iy) {
-                self.deposit_piece(grid, a, b, dt, population, (s0, s1), (ix, iy));
-            }
-            if s1 >= 1.0 {
-                break;
-            }
-            s0 = s1;
-        }
-    }
-
-    /// The part `s ∈ [s0, s1]` of the chord from `a` to `b` (time `dt` in all) in cell
-    /// `(ix, iy)` of `grid`: its share of the time, with the velocity at its middle.
-    #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn deposit_piece(
-        &mut self,
-        grid: &Cells,
-        a: &[f64; 4],
-        b: &[f64; 4],
-        dt: f64,
-        population: u8,
-        (s0, s1): (f64, f64),
-        (ix, iy): (i64, i64),
-    ) {
-        let w = dt * (s1 - s0);
-        let sm = 0.5 * (s0 + s1);
-        let (vx, vy) = (a[2] + (b[2] - a[2]) * sm, a[3] + (b[3] - a[3]) * sm);
-        let cell = (iy as usize * grid.nx + ix as usize) as u32;
-        self.push_residence(cell, population, w, vx, vy);
-    }
-}
-
-/// A grid's cells as the chord walk needs them: [`GridSpec`] with its spacing worked out once.
-struct Cells {
-    nx: usize,
-    ny: usize,
-    min: Point2,
-    dx: f64,
-    dy: f64,
-}
-
-impl Cells {
-    /// Position of `p` (`[x, y, ..]`) in cell units from the grid's corner.
-    #[inline]
-    fn scaled(&self, p: &[f64; 4]) -> (f64, f64) {
-        ((p[0] - self.min.x) / self.dx, (p[1] - self.min.y) / self.dy)
-    }
-
-    /// The step from `a` to `b` in cell units.
-    #[inline]
-    fn scaled_delta(&self, a: &[f64; 4], b: &[f64; 4]) -> (f64, f64) {
-        ((b[0] - a[0]) / self.dx, (b[1] - a[1]) / self.dy)
-    }
-
-    fn of(grid: &GridSpec) -> Self {
-        let (dx, dy) = grid.spacing();
-        Self {
-            nx: grid.nx,
-            ny: grid.ny,
-            min: grid.min,
-            dx,
-            dy,
-        }
-    }
-}
-
-/// ⌊x⌋ of a finite `x` as an integer, saturated at ±2⁶³ (equal to `x.floor() as i64`, without
-/// the call to libm's `floor` where the target lacks a rounding instruction).
-#[inline]
-fn floor_i64(x: f64) -> i64 {
-    let t = x as i64;
-    if (t as f64) > x {
-        t.saturating_sub(1)
-    } else {
-        t
+        let path = CellPath::of(&step.path_polynomial(), [grid.min.x, grid.min.y], dx, dy);
+        let population = u8::from(seg.impacts_before > 0);
+        let nx = grid.nx;
+        let evaluations = residence::walk(&path, seg.theta_end, nx, grid.ny, |p| {
+            let cell = (p.iy * nx + p.ix) as u32;
+            let moved = [(p.to[0] - p.from[0]) * dx, (p.to[1] - p.from[1]) * dy];
+            self.push_residence(cell, population, h * (p.t1 - p.t0), moved);
+        });
+        self.residence_evaluations += evaluations;
     }
 }
 
@@ -584,76 +353,6 @@ fn compact_residence(residence: &mut Vec<Residence>) {
         }
         same
     });
-}
-
-/// The `n` sub-chords of one segment, θ_k = θ_end·k/n of its step.
-struct ChordWalk<'a> {
-    grid: GridSpec,
-    cells: Cells,
-    step: &'a crate::integrate::Step,
-    theta_end: f64,
-    n: usize,
-    dt: f64,
-    population: u8,
-    /// Dense-output evaluations so far.
-    evaluations: std::cell::Cell<u64>,
-}
-
-/// An axis-aligned box (m).
-struct PathBox {
-    min: Point2,
-    max: Point2,
-}
-
-impl PathBox {
-    fn outside(&self, g: &GridSpec) -> bool {
-        self.max.x < g.min.x || self.min.x > g.max.x || self.max.y < g.min.y || self.min.y > g.max.y
-    }
-    fn inside(&self, g: &GridSpec) -> bool {
-        self.min.x > g.min.x && self.max.x < g.max.x && self.min.y > g.min.y && self.max.y < g.max.y
-    }
-}
-
-impl ChordWalk<'_> {
-    fn theta(&self, k: usize) -> f64 {
-        // k ≤ n ≤ 100 000 (`accumulate` clamps n): from u32 each conversion is one instruction
-        // instead of the unsigned 64-bit sequence, and exact either way (the same value).
-        debug_assert!(self.n <= u32::MAX as usize);
-        self.theta_end * f64::from(k as u32) / f64::from(self.n as u32)
-    }
-
-    fn point(&self, k: usize) -> [f64; 4] {
-        self.evaluations.set(self.evaluations.get() + 1);
-        self.step.kinematics_at(self.theta(k))
-    }
-
-    /// A box holding the path over θ ∈ [θ_k0, θ_k1] (and so every sub-chord between): the
-    /// chord from `a` to `b` widened by twice [`chord_deviation_bound`] (one more dense-output
-    /// evaluation, at the middle); `None` when not finite.
-    fn path_box(&self, k0: usize, k1: usize, a: &[f64; 4], b: &[f64; 4]) -> Option<PathBox> {
-        let (t0, t1) = (self.theta(k0), self.theta(k1));
-        self.evaluations.set(self.evaluations.get() + 1);
-        let m = self.step.kinematics_at(0.5 * (t0 + t1));
-        let hs = self.step.h();
-        let (pa, pb) = (Point2::new(a[0], a[1]), Point2::new(b[0], b[1]));
-        let dev = 2.0
-            * chord_deviation_bound(
-                t1 - t0,
-                &pa,
-                &pb,
-                &(crate::state::Vec2::new(a[2], a[3]) * hs),
-                &(crate::state::Vec2::new(b[2], b[3]) * hs),
-                &Point2::new(m[0], m[1]),
-            );
-        let bx = PathBox {
-            min: Point2::new(pa.x.min(pb.x) - dev, pa.y.min(pb.y) - dev),
-            max: Point2::new(pa.x.max(pb.x) + dev, pa.y.max(pb.y) + dev),
-        };
-        let finite = [bx.min.x, bx.min.y, bx.max.x, bx.max.y]
-            .iter()
-            .all(|v| v.is_finite());
-        finite.then_some(bx)
-    }
 }
 
 impl Finish for Collector {
@@ -765,66 +464,5 @@ impl Observer for Collector {
                 self.push_pinned(*last, n);
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn grid() -> GridSpec {
-        GridSpec {
-            nx: 4,
-            ny: 4,
-            min: Point2::new(0.0, 0.0),
-            max: Point2::new(4.0, 4.0),
-        }
-    }
-
-    #[test]
-    fn a_chord_shares_its_time_among_the_cells_by_length() {
-        let mut c = Collector::new(CollectSpec {
-            grid: Some(grid()),
-            cloud_dt: None,
-            ..CollectSpec::NOTHING
-        });
-        // From (0.5, 0.5) to (2.5, 1.5): crosses x = 1 at s = 1/4, y = 1 at s = 1/2, x = 2 at 3/4.
-        c.deposit_chord(
-            &Cells::of(&grid()),
-            &[0.5, 0.5, 2.0, 1.0],
-            &[2.5, 1.5, 2.0, 1.0],
-            8.0,
-            0,
-        );
-        let got: Vec<(u32, f64)> = c.residence.iter().map(|r| (r.cell, r.dt)).collect();
-        assert_eq!(got, vec![(0, 2.0), (1, 2.0), (5, 2.0), (6, 2.0)]);
-        assert!(
-            c.residence
-                .iter()
-                .all(|r| (r.vx_dt - 2.0 * r.dt).abs() < 1e-12 && (r.vy_dt - r.dt).abs() < 1e-12)
-        );
-    }
-
-    #[test]
-    fn the_parts_of_a_chord_outside_the_grid_are_dropped() {
-        let mut c = Collector::new(CollectSpec {
-            grid: Some(grid()),
-            cloud_dt: None,
-            ..CollectSpec::NOTHING
-        });
-        // From x = -1 to x = 1 along y = 0.5: half the chord is outside.
-        c.deposit_chord(
-            &Cells::of(&grid()),
-            &[-1.0, 0.5, 1.0, 0.0],
-            &[1.0, 0.5, 1.0, 0.0],
-            2.0,
-            1,
-        );
-        let got: Vec<(u32, u8, f64)> = c
-            .residence
-            .iter()
-            .map(|r| (r.cell, r.population, r.dt))
-            .collect();
-        assert_eq!(got, vec![(0, 1, 1.0)]);
     }
 }

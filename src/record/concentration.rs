@@ -2,9 +2,9 @@
 //! and mean particle velocity, for the incident population (no impact yet), the reflected one
 //! (after ≥ 1 impact) and both together.
 //!
-//! Each particle's tracker run leaves [`Residence`] contributions (time `dt` spent in a cell,
-//! sub-sampled along the dense output so that it moves at most half a cell per sample); they are
-//! added here in particle order, so the field does not depend on the number of threads.
+//! Each particle's tracker run leaves [`Residence`] contributions (the time `dt` its step's
+//! dense output spends in a cell, exactly: [`super::residence`]); they are added here in
+//! particle order, so the field does not depend on the number of threads.
 //!
 //! Normalisation: particle i, released from a line injector of length L that releases N
 //! particles evenly (or uniformly at random) along it, stands for the part L/N of the line and

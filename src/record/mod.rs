@@ -7,6 +7,7 @@ pub mod collect;
 pub mod concentration;
 pub mod files;
 pub mod plot;
+pub mod residence;
 mod spec;
 pub mod summary;
 pub mod walls;
