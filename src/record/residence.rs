@@ -10,8 +10,9 @@
 //! between the roots of its own derivative, a quadratic), so that both coordinates are
 //! monotone on every part. On a monotone part the faces crossed are the integers strictly
 //! between the part's end values, met in order; each crossing is the one root of X(θ) − k
-//! (or Y) in a bracket that shrinks from the last crossing, found by safeguarded Newton from the
-//! secant point (bisection whenever Newton leaves the bracket). The cost follows the faces
+//! (or Y) between the last crossing and the part's end, found by Newton from a Newton step off
+//! the last crossing (from the secant point for the first), with a bracketed, safeguarded
+//! Newton–bisection when a Newton point leaves the bracket. The cost follows the faces
 //! crossed; parts outside the grid cost their two end evaluations and a comparison.
 
 /// Iterations of one root at most: Newton takes 2–3 from the secant point; bisection alone
@@ -113,6 +114,10 @@ pub fn walk(
         }
         let pb = path.at(tb);
         evaluations += 1;
+        // Finite coefficients can still overflow far out; such a path is dropped from there on.
+        if !(pb[0].is_finite() && pb[1].is_finite()) {
+            break;
+        }
         evaluations += walk_monotone(path, (ta, pa), (tb, pb), [nx, ny], &mut visit);
         (ta, pa) = (tb, pb);
     }
@@ -462,6 +467,12 @@ mod tests {
         assert!(pieces(&line([-3.0, 0.5], [-1.0, 0.7]), 1.0, 4, 4).is_empty());
         assert!(pieces(&line([0.5, 0.5], [f64::NAN, 0.7]), 1.0, 4, 4).is_empty());
         assert!(pieces(&line([0.5, 0.5], [1.5, 0.7]), f64::NAN, 4, 4).is_empty());
+        // Finite coefficients whose sum overflows at the end of the step.
+        let overflowing = CellPath {
+            x: [0.5, 1e308, 1e308, 0.0, 0.0],
+            y: [0.5, 0.0, 0.0, 0.0, 0.0],
+        };
+        assert!(pieces(&overflowing, 1.0, 4, 4).is_empty());
     }
 
     /// X(θ) = 0.5 + 4θ(1 − θ) rises to 1.5 at θ = ½ and falls back; Y fixed at 0.5. It crosses
