@@ -283,13 +283,7 @@ impl Step {
                     -(r4[k] + 2.0 * r5[k]),
                     r5[k],
                 ],
-                Dense::Hermite { f0, f1, .. } => [
-                    self.y0[k],
-                    h * f0[k],
-                    3.0 * d[k] - h * (2.0 * f0[k] + f1[k]),
-                    -2.0 * d[k] + h * (f0[k] + f1[k]),
-                    0.0,
-                ],
+                Dense::Hermite { f0, f1, .. } => hermite_power(self.y0[k], d[k], h, f0[k], f1[k]),
                 Dense::Exponential { .. } => return None,
             };
             for (ck, v) in c.iter_mut().zip(col) {
@@ -308,22 +302,25 @@ impl Step {
     /// follows.
     pub fn path_polynomial(&self) -> [[f64; 2]; 5] {
         self.position_polynomial().unwrap_or_else(|| {
-            let h = self.h();
-            std::array::from_fn(|k| {
-                std::array::from_fn(|i| {
-                    let (v0, v1) = (h * self.y0[2 + i], h * self.y1[2 + i]);
-                    let d = self.y1[i] - self.y0[i];
-                    match k {
-                        0 => self.y0[i],
-                        1 => v0,
-                        2 => 3.0 * d - (2.0 * v0 + v1),
-                        3 => -2.0 * d + (v0 + v1),
-                        _ => 0.0,
-                    }
-                })
-            })
+            let (y0, y1, h) = (&self.y0, &self.y1, self.h());
+            let col = |i: usize| hermite_power(y0[i], y1[i] - y0[i], h, y0[2 + i], y1[2 + i]);
+            let (x, y) = (col(0), col(1));
+            std::array::from_fn(|k| [x[k], y[k]])
         })
     }
+}
+
+/// The cubic Hermite from `y0` with slope `f0` to `y0 + d` with slope `f1` over a step `h`, as
+/// power-basis coefficients in θ: `[y0, h f0, 3d − h(2 f0 + f1), −2d + h(f0 + f1), 0]`.
+#[inline]
+fn hermite_power(y0: f64, d: f64, h: f64, f0: f64, f1: f64) -> [f64; 5] {
+    [
+        y0,
+        h * f0,
+        3.0 * d - h * (2.0 * f0 + f1),
+        -2.0 * d + h * (f0 + f1),
+        0.0,
+    ]
 }
 
 /// Cubic Hermite basis (h00, h10, h01, h11) at θ.

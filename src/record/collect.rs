@@ -259,6 +259,7 @@ impl Collector {
     /// Add `w` of time and `vdt` of velocity-weighted time (m) in `cell` for `population`,
     /// merged with the previous entry when it is the same cell; past [`Collector::compact_at`]
     /// entries the list is merged by cell, so it stays within about twice the cells visited.
+    #[inline]
     fn push_residence(&mut self, cell: u32, population: u8, w: f64, vdt: [f64; 2]) {
         match self.residence.last_mut() {
             Some(r) if r.cell == cell && r.population == population => {

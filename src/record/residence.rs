@@ -87,7 +87,9 @@ fn horner_with_slope(c: &[f64; 5], t: f64) -> (f64, f64) {
 /// Every piece of the path over θ ∈ [0, `theta_end`] inside the cells of an `nx` × `ny` grid,
 /// in order, handed to `visit` (pieces of zero length and outside the grid are not). Returns
 /// the polynomial evaluations spent (each is X and Y, or X or Y and its slope). A path with a
-/// non-finite coefficient, or an empty or non-finite range, gives nothing.
+/// non-finite coefficient, or an empty or non-finite range, gives nothing. Inlined into its
+/// caller, with `visit`: not inlined, the walk and the entries it makes cost a quarter more.
+#[inline]
 pub fn walk(
     path: &CellPath,
     theta_end: f64,
@@ -130,8 +132,9 @@ pub fn walk(
 /// [`root`].
 fn turning_points(c: &[f64; 5], t_end: f64, out: &mut [f64]) -> usize {
     let d = [c[1], 2.0 * c[2], 3.0 * c[3], 4.0 * c[4], 0.0];
-    let (d0, d1) = (horner(&d, 0.0), horner(&d, t_end));
-    // Fast path: p′'s Bernstein coefficients on [0, t_end] share one sign (p′ keeps it).
+    // Fast path: p′'s Bernstein coefficients on [0, t_end] share one sign (p′ keeps it). The
+    // cubic's four are written out: `walls::roots::Bernstein::from_power` gives them too, but
+    // its general loop made the walk 4 % dearer (callgrind, S2).
     let (a, b, cc, e) = (
         d[0],
         d[1] * t_end,
@@ -142,6 +145,7 @@ fn turning_points(c: &[f64; 5], t_end: f64, out: &mut [f64]) -> usize {
     if bern.iter().all(|&v| v > 0.0) || bern.iter().all(|&v| v < 0.0) {
         return 0;
     }
+    let (d0, d1) = (d[0], horner(&d, t_end));
     // p″ = d[1] + 2 d[2] t + 3 d[3] t².
     let mut knots = [0.0, t_end, t_end, t_end];
     let mut m = 1;

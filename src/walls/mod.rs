@@ -166,13 +166,9 @@ impl Walls {
     /// BVH, stopped at the first body met; the box is loosened by radius + twice the
     /// tolerance, so the bodies' bounding boxes need not be tight to the last ulp.
     pub fn may_touch(&self, bx: &Aabb, radius: f64, tol: f64) -> bool {
-        let scale = [bx.mins, bx.maxs]
-            .iter()
-            .flat_map(|p| [p.x, p.y])
-            .fold(radius, |m, v| m.max(v.abs()))
-            .max(f64::MIN_POSITIVE);
-        let tol = tol.max(64.0 * f64::EPSILON * scale);
-        let pad = radius + 2.0 * tol;
+        // Every point of the box is at least as large as the query's ends: its floor is higher.
+        let scale = bx.mins.coords.amax().max(bx.maxs.coords.amax()).max(radius);
+        let pad = radius + 2.0 * contact::working_tolerance(tol, scale);
         if pad.is_nan() || pad < 0.0 {
             return false;
         }
