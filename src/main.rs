@@ -1,3 +1,11 @@
+/// mimalloc instead of the system allocator: the output files' buffers and the particles'
+/// result lists are allocated and freed chunk after chunk, and glibc's malloc returns such
+/// blocks to the kernel (`mmap`/`munmap`, heap trimming) so that every chunk faults its pages
+/// in again. S2 as shipped: 9 021 page faults with glibc's malloc, 1 889 with mimalloc
+/// (`perf stat -e page-faults`); see the README's Throughput section for the time it saves.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod cli;
 
 fn main() {
