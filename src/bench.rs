@@ -58,6 +58,33 @@ impl Figure {
     }
 }
 
+/// The repeats of one measurement summarised: the run of median wall time, and the fastest and
+/// slowest wall times (s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Repeated {
+    pub median: Figure,
+    pub fastest_s: f64,
+    pub slowest_s: f64,
+    pub runs: usize,
+}
+
+impl Repeated {
+    /// The summary of `runs` (the same work measured again, at least one run): the median is a
+    /// run itself, the one of median wall time — for an even count the slower of the two middle
+    /// ones — so that its counts and its time belong together. `None` for no runs.
+    pub fn of(mut runs: Vec<Figure>) -> Option<Self> {
+        runs.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+        let n = runs.len();
+        let (fastest_s, slowest_s) = (runs.first()?.wall_s, runs.last()?.wall_s);
+        Some(Repeated {
+            median: runs.swap_remove(n / 2),
+            fastest_s,
+            slowest_s,
+            runs: n,
+        })
+    }
+}
+
 /// `scene` with every injector's count scaled so that there are about `n` particles in all
 /// (each injector keeps at least one; CSV injectors keep their rows).
 pub fn scale_particles(scene: &mut Scene, n: u64) {
@@ -223,6 +250,42 @@ pub fn s4_throughput(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn figure(wall_s: f64, impacts: u64) -> Figure {
+        Figure {
+            scene: "S3".into(),
+            threads: 2,
+            wall_s,
+            impacts,
+            steps: 0,
+            particles: 0,
+            per_rank: Vec::new(),
+        }
+    }
+
+    /// The median of repeated runs is the run of median wall time, whatever the order the runs
+    /// came in (for an even count the slower middle one), with the extremes beside it.
+    #[test]
+    fn the_median_of_repeats_is_the_run_of_median_time() {
+        let odd = vec![
+            figure(0.30, 3),
+            figure(0.10, 1),
+            figure(0.50, 5),
+            figure(0.20, 2),
+        ];
+        let r = Repeated::of(odd[..3].to_vec()).unwrap();
+        assert_eq!((r.median.impacts, r.runs), (3, 3));
+        assert_eq!((r.fastest_s, r.slowest_s), (0.10, 0.50));
+        let even = Repeated::of(odd).unwrap();
+        assert_eq!((even.median.impacts, even.runs), (3, 4));
+        assert_eq!((even.fastest_s, even.slowest_s), (0.10, 0.50));
+        let one = Repeated::of(vec![figure(0.25, 7)]).unwrap();
+        assert_eq!(
+            (one.median.impacts, one.fastest_s, one.slowest_s),
+            (7, 0.25, 0.25)
+        );
+        assert_eq!(Repeated::of(Vec::new()), None);
+    }
 
     #[test]
     fn s4_draw_follows_the_spec_ranges() {

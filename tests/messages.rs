@@ -293,3 +293,34 @@ fn a_scene_that_is_not_utf8_is_refused_with_line_and_byte_offset() {
         "{e}"
     );
 }
+
+/// `bench --repeats N` runs each measurement N times and prints the median run with the
+/// spread; no repeats at all is refused with the option named.
+#[test]
+fn bench_repeats_report_the_median_run_and_zero_is_refused() {
+    let o = ricochet(&[
+        "bench",
+        "--scene",
+        "S4",
+        "--threads",
+        "1",
+        "--particles",
+        "3000",
+        "--repeats",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let line = out
+        .lines()
+        .find(|l| l.contains("1 threads:"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(
+        line.contains("(3000 impacts in") && line.contains("median of 3 runs"),
+        "{line}"
+    );
+    let o = ricochet(&["bench", "--scene", "S4", "--repeats", "0"]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("--repeats") && err.contains('0'), "{err}");
+}

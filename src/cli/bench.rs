@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use ricochet::bench::{
-    Figure, run_scene_with_outputs, run_world, s4_draw, s4_throughput, scale_particles,
+    Figure, Repeated, run_scene_with_outputs, run_world, s4_draw, s4_throughput, scale_particles,
 };
 use ricochet::scene::{self, Scene};
 use ricochet::world::World;
@@ -29,6 +29,11 @@ pub struct BenchArgs {
     /// Directory holding the shipped scene files.
     #[arg(long, default_value = "configs")]
     pub configs: PathBuf,
+    /// Runs of every measurement, in rounds over the thread counts; the figure printed is the
+    /// run of median time, with the fastest and slowest beside it. On a shared machine one run
+    /// can be off by a third: take 5 or more.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeats: u32,
 }
 
 /// The effects a scene names, as a short line for the figures.
@@ -88,10 +93,25 @@ fn load_average() -> Option<f64> {
         .ok()
 }
 
-fn print_figure(f: &Figure, base: Option<&Figure>) {
+/// What a measurement repeated `r.runs` times spread over: nothing for one run, else the rate
+/// of the slowest and of the fastest run (`rate(1 s)` the rate of the work in one second).
+fn spread(r: &Repeated, rate: impl Fn(f64) -> f64, unit: &str) -> String {
+    if r.runs < 2 {
+        return String::new();
+    }
+    format!(
+        "; median of {} runs, {:.3e}–{:.3e} {unit}",
+        r.runs,
+        rate(r.slowest_s),
+        rate(r.fastest_s)
+    )
+}
+
+fn print_figure(r: &Repeated, base: Option<&Figure>) {
     if !ricochet::run::is_root() {
         return;
     }
+    let f = &r.median;
     let speedup = base.map_or(String::new(), |b| {
         format!(
             ", speed-up ×{:.2} over {} thread(s)",
@@ -99,9 +119,10 @@ fn print_figure(f: &Figure, base: Option<&Figure>) {
             b.threads
         )
     });
+    let spread = spread(r, |s| f.impacts as f64 / s.max(1e-12), "impacts/s");
     if f.steps > 0 || f.particles > 0 {
         println!(
-            "  {} threads: {:.3e} impacts/s, {:.3e} steps/s, {:.3e} particles/s ({} impacts, {} steps, {} particles in {:.3} s){speedup}",
+            "  {} threads: {:.3e} impacts/s, {:.3e} steps/s, {:.3e} particles/s ({} impacts, {} steps, {} particles in {:.3} s{spread}){speedup}",
             f.threads,
             f.impacts_per_s(),
             f.steps_per_s(),
@@ -113,7 +134,7 @@ fn print_figure(f: &Figure, base: Option<&Figure>) {
         );
     } else {
         println!(
-            "  {} threads: {:.3e} impacts/s ({} impacts in {:.3} s){speedup}",
+            "  {} threads: {:.3e} impacts/s ({} impacts in {:.3} s{spread}){speedup}",
             f.threads,
             f.impacts_per_s(),
             f.impacts,
@@ -136,22 +157,37 @@ fn print_figure(f: &Figure, base: Option<&Figure>) {
     }
 }
 
-/// The cost of the output files: the run of `scene` again with all of them, written into a
-/// temporary directory (removed afterwards), beside `without` (the run without files).
-fn bench_outputs(scene: &Scene, without: &Figure) -> CliResult {
+/// A run of `scene` with all of its output files, written into a temporary directory that is
+/// removed afterwards.
+fn run_with_outputs(
+    scene: &Scene,
+    threads: usize,
+) -> Result<Figure, Box<dyn std::error::Error + Send + Sync>> {
     let dir = std::env::temp_dir().join(format!("ricochet-bench-{}", std::process::id()));
-    let with = run_scene_with_outputs(scene, without.threads, &dir);
+    let with = run_scene_with_outputs(scene, threads, &dir);
     let _ = std::fs::remove_dir_all(&dir);
-    let with = with?;
-    if ricochet::run::is_root() {
-        println!(
-            "  {} threads with the scene's output files: {:.3} s, ×{:.2} the run without them",
-            with.threads,
-            with.wall_s,
-            with.wall_s / without.wall_s.max(1e-12)
-        );
+    Ok(with?)
+}
+
+/// The cost of the output files: the median run with them beside the median run without.
+fn print_outputs(with: &Repeated, without: &Figure) {
+    if !ricochet::run::is_root() {
+        return;
     }
-    Ok(())
+    let spread = if with.runs < 2 {
+        String::new()
+    } else {
+        format!(
+            " (median of {} runs, {:.3}–{:.3} s)",
+            with.runs, with.fastest_s, with.slowest_s
+        )
+    };
+    println!(
+        "  {} threads with the scene's output files: {:.3} s, ×{:.2} the run without them{spread}",
+        with.median.threads,
+        with.median.wall_s,
+        with.median.wall_s / without.wall_s.max(1e-12)
+    );
 }
 
 fn bench_scene(
@@ -160,6 +196,7 @@ fn bench_scene(
     particles: Option<u64>,
     threads: &[usize],
     outputs: bool,
+    repeats: u32,
 ) -> CliResult {
     let mut scene = scene::load(path)?;
     if let Some(n) = particles {
@@ -174,14 +211,27 @@ fn bench_scene(
             effects_line(&scene)
         );
     }
-    let mut first: Option<Figure> = None;
-    for &t in threads {
-        let f = run_world(&world, t, label)?;
-        print_figure(&f, first.as_ref());
-        if outputs {
-            bench_outputs(&scene, &f)?;
+    // Rounds over the thread counts, so that a slow spell of the machine falls on all of them.
+    let mut without = vec![Vec::new(); threads.len()];
+    let mut with = vec![Vec::new(); threads.len()];
+    for _ in 0..repeats {
+        for (k, &t) in threads.iter().enumerate() {
+            without[k].push(run_world(&world, t, label)?);
+            if outputs {
+                with[k].push(run_with_outputs(&scene, t)?);
+            }
         }
-        first.get_or_insert(f);
+    }
+    let mut first: Option<Figure> = None;
+    for (runs, runs_with) in without.into_iter().zip(with) {
+        let Some(r) = Repeated::of(runs) else {
+            continue;
+        };
+        print_figure(&r, first.as_ref());
+        if let Some(w) = Repeated::of(runs_with) {
+            print_outputs(&w, &r.median);
+        }
+        first.get_or_insert(r.median);
     }
     Ok(())
 }
@@ -208,6 +258,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             args.particles,
             &threads,
             false,
+            args.repeats,
         )?;
     }
     if which("S2") {
@@ -217,6 +268,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             args.particles,
             &threads,
             true,
+            args.repeats,
         )?;
     }
     // S4 has no particles to share: rank 0 alone measures it.
@@ -227,11 +279,16 @@ pub fn run(args: &BenchArgs) -> CliResult {
         println!(
             "S4 (impact model `tsirkunov` alone, steel/copper/lead in turn): {n} impacts drawn, applied {repeat} time(s)"
         );
+        let mut runs = vec![Vec::new(); threads.len()];
+        for _ in 0..args.repeats {
+            for (k, &t) in threads.iter().enumerate() {
+                runs[k].push(s4_throughput(&data, t, repeat)?.figure);
+            }
+        }
         let mut first: Option<Figure> = None;
-        for &t in &threads {
-            let f = s4_throughput(&data, t, repeat)?.figure;
-            print_figure(&f, first.as_ref());
-            first.get_or_insert(f);
+        for r in runs.into_iter().filter_map(Repeated::of) {
+            print_figure(&r, first.as_ref());
+            first.get_or_insert(r.median);
         }
     }
     if root {
