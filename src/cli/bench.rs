@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use ricochet::bench::{
     Figure, Repeated, run_scene_with_outputs, run_world, s4_draw, s4_throughput, scale_particles,
 };
+use ricochet::run::RunError;
 use ricochet::scene::{self, Scene};
 use ricochet::world::World;
 
@@ -93,18 +94,10 @@ fn load_average() -> Option<f64> {
         .ok()
 }
 
-/// What a measurement repeated `r.runs` times spread over: nothing for one run, else the rate
-/// of the slowest and of the fastest run (`rate(1 s)` the rate of the work in one second).
-fn spread(r: &Repeated, rate: impl Fn(f64) -> f64, unit: &str) -> String {
-    if r.runs < 2 {
-        return String::new();
-    }
-    format!(
-        "; median of {} runs, {:.3e}–{:.3e} {unit}",
-        r.runs,
-        rate(r.slowest_s),
-        rate(r.fastest_s)
-    )
+/// "median of N runs, FROM–TO UNIT" for a measurement repeated `runs` > 1 times, `None` for a
+/// single run.
+fn spread(runs: usize, from: String, to: String, unit: &str) -> Option<String> {
+    (runs > 1).then(|| format!("median of {runs} runs, {from}–{to} {unit}"))
 }
 
 fn print_figure(r: &Repeated, base: Option<&Figure>) {
@@ -119,7 +112,9 @@ fn print_figure(r: &Repeated, base: Option<&Figure>) {
             b.threads
         )
     });
-    let spread = spread(r, |s| f.impacts as f64 / s.max(1e-12), "impacts/s");
+    let rate = |s: f64| format!("{:.3e}", f.impacts as f64 / s.max(1e-12));
+    let spread = spread(r.runs, rate(r.slowest_s), rate(r.fastest_s), "impacts/s")
+        .map_or(String::new(), |s| format!("; {s}"));
     if f.steps > 0 || f.particles > 0 {
         println!(
             "  {} threads: {:.3e} impacts/s, {:.3e} steps/s, {:.3e} particles/s ({} impacts, {} steps, {} particles in {:.3} s{spread}){speedup}",
@@ -159,14 +154,11 @@ fn print_figure(r: &Repeated, base: Option<&Figure>) {
 
 /// A run of `scene` with all of its output files, written into a temporary directory that is
 /// removed afterwards.
-fn run_with_outputs(
-    scene: &Scene,
-    threads: usize,
-) -> Result<Figure, Box<dyn std::error::Error + Send + Sync>> {
+fn run_with_outputs(scene: &Scene, threads: usize) -> Result<Figure, RunError> {
     let dir = std::env::temp_dir().join(format!("ricochet-bench-{}", std::process::id()));
     let with = run_scene_with_outputs(scene, threads, &dir);
     let _ = std::fs::remove_dir_all(&dir);
-    Ok(with?)
+    with
 }
 
 /// The cost of the output files: the median run with them beside the median run without.
@@ -174,14 +166,14 @@ fn print_outputs(with: &Repeated, without: &Figure) {
     if !ricochet::run::is_root() {
         return;
     }
-    let spread = if with.runs < 2 {
-        String::new()
-    } else {
-        format!(
-            " (median of {} runs, {:.3}–{:.3} s)",
-            with.runs, with.fastest_s, with.slowest_s
-        )
-    };
+    let seconds = |s: f64| format!("{s:.3}");
+    let spread = spread(
+        with.runs,
+        seconds(with.fastest_s),
+        seconds(with.slowest_s),
+        "s",
+    )
+    .map_or(String::new(), |s| format!(" ({s})"));
     println!(
         "  {} threads with the scene's output files: {:.3} s, ×{:.2} the run without them{spread}",
         with.median.threads,

@@ -292,9 +292,7 @@ impl Step {
         }
         Some(c)
     }
-}
 
-impl Step {
     /// The position as power-basis coefficients in θ for every integrator:
     /// [`Step::position_polynomial`] where the dense output is a polynomial, and for the
     /// exponential integrator the cubic Hermite of its end positions and velocities (the same

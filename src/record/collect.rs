@@ -312,8 +312,9 @@ impl Collector {
         let Some(grid) = self.spec.grid else { return };
         let step = seg.step;
         let h = step.h();
+        let duration = seg.theta_end * h;
         // A NaN duration is refused too.
-        if seg.theta_end * h <= 0.0 || (seg.theta_end * h).is_nan() {
+        if duration <= 0.0 || duration.is_nan() {
             return;
         }
         let (dx, dy) = grid.spacing();

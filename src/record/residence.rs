@@ -392,13 +392,16 @@ fn walk_monotone(
     // Each crossing moves one axis one cell towards its end: at most n + 1 per axis.
     for _ in 0..(n[0] + n[1] + 4) {
         let x_first = x.next_theta <= y.next_theta;
-        let (t1, q) = if x_first {
-            (x.next_theta, [x.next_face, horner(&path.y, x.next_theta)])
+        let next = if x_first { x.next_theta } else { y.next_theta };
+        // No crossing left: the part ends in the cell it is in.
+        let last = next == f64::INFINITY;
+        let (t1, q) = if last {
+            (tb, pb)
+        } else if x_first {
+            (next, [x.next_face, horner(&path.y, next)])
         } else {
-            (y.next_theta, [horner(&path.x, y.next_theta), y.next_face])
+            (next, [horner(&path.x, next), y.next_face])
         };
-        let last = t1 == f64::INFINITY;
-        let (t1, q) = if last { (tb, pb) } else { (t1, q) };
         if t1 > t && x.inside() && y.inside() {
             visit(Piece {
                 ix: x.cell as usize,

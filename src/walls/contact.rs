@@ -173,11 +173,10 @@ impl Scope<'_> {
     }
 }
 
-/// AABB of the chord p₀ → p₀ + d loosened by `rad`.
-#[inline]
 /// The contact tolerance a query works with: `tol` (m) raised to 64 ulp of `scale` (the
 /// magnitude of the coordinates and the radius, m), so that the rounding of the positions can
 /// neither fake nor hide a contact; a non-finite `tol` is that floor.
+#[inline]
 pub(super) fn working_tolerance(tol: f64, scale: f64) -> f64 {
     let floor = 64.0 * f64::EPSILON * scale.max(f64::MIN_POSITIVE);
     if tol.is_finite() {
@@ -187,6 +186,7 @@ pub(super) fn working_tolerance(tol: f64, scale: f64) -> f64 {
     }
 }
 
+/// AABB of the chord p₀ → p₀ + d loosened by `rad`.
 fn chord_box(p0: &Point2, d: &Vec2, rad: f64) -> Aabb {
     let p1 = p0 + d;
     Aabb::new(p0.inf(&p1), p0.sup(&p1)).loosened(rad)
